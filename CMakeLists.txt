@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.22)
+project(trigrasp VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the quality core sits in optimiser inner loops.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRIGRASP_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(TRIGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TRIGRASP_BUILD_BENCHMARKS "Build the benchmark binaries" ON)
+option(TRIGRASP_BUILD_PYTHON "Build the pybind11 module" ON)
+option(TRIGRASP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TRIGRASP_TSAN "Build with ThreadSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(TRIGRASP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TRIGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TRIGRASP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# ---- Dependencies (all from Debian 12 packages; see scripts/setup) ----
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt 2.7 REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(fcl 0.7 REQUIRED)
+find_package(Qhull 8.0 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(embree 3.13 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(mujoco 2.2.2 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Repository root on the include path: includes name the folder ("quality/ray_shooting.h").
+set(TRIGRASP_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+# trigrasp_library(NAME SOURCES ... DEPS ...): one library per folder, aliased trigrasp::NAME.
+function(trigrasp_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(trigrasp_${name} ${ARG_SOURCES})
+  add_library(trigrasp::${name} ALIAS trigrasp_${name})
+  target_include_directories(trigrasp_${name} PUBLIC
+    $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}>)
+  target_compile_features(trigrasp_${name} PUBLIC cxx_std_17)
+  target_link_libraries(trigrasp_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  # Bundled data (hands, YCB objects) is found relative to the source tree.
+  target_compile_definitions(trigrasp_${name} PRIVATE
+    TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+endfunction()
+
+# Library folders, in dependency order (quality, meshes -> kinematics -> taxonomy -> opt).
+foreach(dir quality meshes kinematics taxonomy opt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+
+add_subdirectory(cli)
+
+if(TRIGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+# benchmarks/ always builds its physics-validation library (used by `trigrasp validate`); the
+# benchmark binaries themselves sit behind TRIGRASP_BUILD_BENCHMARKS.
+if(TRIGRASP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+add_subdirectory(benchmarks)
+
+if(TRIGRASP_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()

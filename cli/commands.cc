@@ -1,0 +1,11 @@
+#include "cli/commands.h"
+
+namespace trigrasp::cli {
+
+// Commands are added here as their <name>_command.cc lands.
+void RegisterCommands(CLI::App& app, ExitCode* code) {
+  (void)app;
+  (void)code;
+}
+
+}  // namespace trigrasp::cli

@@ -1,0 +1,36 @@
+#pragma once
+// Helpers shared by the trigrasp commands: errors that end in exit 2, atomic output, JSON numbers.
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace trigrasp::cli {
+
+/// Bad input or usage: main() prints "trigrasp: <what>" on one line and exits 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Exit code a command asks for (0 done, 1 ran but found nothing acceptable; 2 is thrown).
+struct ExitCode {
+  int value = 0;
+};
+
+/// Writes `text` (plus a newline) to stdout when `path` is empty or "-", else atomically to `path`
+/// (a temporary file in the same folder, flushed, then renamed over the target). On failure the
+/// temporary is removed and a UsageError names the path.
+void WriteOutput(const std::string& path, const std::string& text);
+
+/// Reads a whole file ("-" = stdin); throws UsageError naming the path when it cannot.
+std::string ReadTextFile(const std::string& path);
+
+/// JSON for a double: finite values as numbers, +/-inf and NaN as null (the contract has no NaN).
+nlohmann::json JsonNumber(double value);
+
+/// Serialises JSON the same way everywhere (2-space indent), so equal results give equal bytes.
+std::string Dump(const nlohmann::json& j);
+
+}  // namespace trigrasp::cli

@@ -1,0 +1,18 @@
+# trigrasp_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, tests discovered by CTest.
+function(trigrasp_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${TRIGRASP_SOURCE_ROOT})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}"
+    TRIGRASP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+# Mirrors the library folders (benchmarks/ holds the physics-validation library).
+foreach(dir quality meshes kinematics taxonomy opt benchmarks cli python)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

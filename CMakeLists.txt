@@ -72,8 +72,6 @@ foreach(dir quality meshes kinematics taxonomy opt)
 endforeach()
 
 
-add_subdirectory(cli)
-
 if(TRIGRASP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED CONFIG)
@@ -87,6 +85,8 @@ if(TRIGRASP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 add_subdirectory(benchmarks)
+
+add_subdirectory(cli)
 
 if(TRIGRASP_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)

@@ -72,13 +72,6 @@ foreach(dir quality meshes kinematics taxonomy opt)
 endforeach()
 
 
-if(TRIGRASP_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED CONFIG)
-  include(GoogleTest)
-  add_subdirectory(tests)
-endif()
-
 # benchmarks/ always builds its physics-validation library (used by `trigrasp validate`); the
 # benchmark binaries themselves sit behind TRIGRASP_BUILD_BENCHMARKS.
 if(TRIGRASP_BUILD_BENCHMARKS)
@@ -90,4 +83,12 @@ add_subdirectory(cli)
 
 if(TRIGRASP_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
+endif()
+
+# Tests last: they may use every target above.
+if(TRIGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  include(GoogleTest)
+  add_subdirectory(tests)
 endif()

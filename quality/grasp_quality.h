@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Full grasp-quality evaluation (contract §3): ray-shooting J (fast path) plus the Qhull-based
+/// Ferrari-Canny epsilon and wrench-space volume, with input validation.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "quality/contact.h"
+
+namespace trigrasp::quality {
+
+/// Quality of one grasp (contract §3, §5).
+struct GraspQuality {
+  bool force_closure = false;  ///< s > d.
+  double J = -1.0;             ///< (s - d) / d; +inf when d <= 1e-12 (JSON null).
+  double J_normalized = -1.0;  ///< (s - d) / max(s, d).
+  double s = 0.0;              ///< |PQ|.
+  double d = 0.0;              ///< |PO|.
+  double epsilon = 0.0;        ///< Ferrari-Canny L1: distance from O to the nearest facet of W (0 if not FC).
+  double volume = 0.0;         ///< 6-D volume of W (0 when W is not full-dimensional).
+};
+
+/// Checks a grasp and returns its contacts with normals normalised.
+/// @throws std::invalid_argument naming the field: fewer than 2 contacts ("contacts: ..."),
+/// non-finite points, zero/NaN normals or normals whose length differs from 1 by more than 1e-6
+/// ("contacts[2].normal: length 0.5 is not 1"), coincident contacts (|p_i - p_j| <= 1e-9 rho),
+/// bad options (QualityOptions::IsValid), rho <= 0 or non-finite center.
+std::vector<Contact> ValidateContacts(const std::vector<Contact>& contacts,
+                                      const QualityOptions& options, const WrenchFrame& frame);
+
+/// max_i |p_i - c|, the contract's default torque scale for a contact list (§5).
+double DefaultTorqueScale(const std::vector<Contact>& contacts, const Eigen::Vector3d& center);
+
+/// Full evaluation: validates, then s, d, J, J_normalized from the fast LP path and epsilon,
+/// volume from a Qhull hull of W. About 1 ms (Qhull dominates); use RayShoot() in inner loops.
+/// @throws std::invalid_argument on bad input (see ValidateContacts()).
+/// @throws std::runtime_error with Qhull's message if Qhull fails on a full-rank wrench set.
+GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
+                                  const QualityOptions& options, const WrenchFrame& frame);
+
+}  // namespace trigrasp::quality

@@ -1,0 +1,100 @@
+#pragma once
+// Collision geometry of the hand: link convex hulls against an object (signed distance of the
+// object evaluated on hull sample points), against a table plane, and finger against finger
+// (hull-hull signed distance). Distances come with witness points and gradients w.r.t. q and the
+// wrist twist (the parametrisation of ApplyWristTwist in forward_kinematics.h).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+
+namespace trigrasp::meshes {
+class ObjectModel;
+class MeshDistanceField;
+}  // namespace trigrasp::meshes
+
+namespace trigrasp::kinematics {
+
+/// Row gradient of a scalar w.r.t. q (1 x num_dofs); never allocates.
+using DofGradient = Eigen::Matrix<double, 1, Eigen::Dynamic, 0, 1, kMaxDofs>;
+
+/// Smallest signed distance between one hand link and something else (object, table or another
+/// link). Negative = penetration depth (as far as the samples / hull resolve it).
+struct LinkDistance {
+  int link = -1;        ///< Hand link index.
+  int other_link = -1;  ///< Second hand link (self-collision pairs), else -1.
+  double distance = 0;  ///< Signed distance [m].
+  /// Witness point on the link (object frame for object/table queries, hand frame H for
+  /// self-collision pairs), and the same point in the link frame L.
+  Eigen::Vector3d p_link = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_L = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_other = Eigen::Vector3d::Zero();    ///< Witness on the object/table/other link.
+  Eigen::Vector3d p_other_L = Eigen::Vector3d::Zero();  ///< Other link's witness in its frame.
+  /// Unit direction in which moving p_link increases the distance (same frame as p_link).
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+};
+
+/// Options for the hand-object query.
+struct HandObjectOptions {
+  /// Links whose bounding sphere is farther than this from the object (lower bound by the
+  /// distance of the sphere centre) are reported with that lower bound and no sample query [m].
+  double cutoff_m = 0.05;
+  bool include_palm = true;  ///< Also check the root link.
+};
+
+/// Signed distance of every link (with a hull) to the object: the minimum over the hull's sample
+/// points (LinkHull::samples) of the object's signed distance. One entry per link with a hull,
+/// in link order, appended to *out after clearing it (no allocation once out has the capacity).
+/// Data must hold FK for the current q; X_OH places the hand in the object frame.
+void HandObjectDistances(const HandModel& model, const HandData& data,
+                         const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
+                         const HandObjectOptions& options, std::vector<LinkDistance>* out);
+/// Same against a bare MeshDistanceField (object-frame mesh).
+void HandObjectDistances(const HandModel& model, const HandData& data,
+                         const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
+                         const HandObjectOptions& options, std::vector<LinkDistance>* out);
+
+/// Height of every link's hull above the table plane z = z_table (object frame): exact for the
+/// hull (minimum over its vertices). One entry per link with a hull.
+void HandTableDistances(const HandModel& model, const HandData& data, const Eigen::Isometry3d& X_OH,
+                        double z_table, std::vector<LinkDistance>* out);
+
+/// Finger self-collision: signed distance between the hulls of every pair of links of different
+/// fingers (and each finger's links against the palm unless `include_palm` is false), witness
+/// points in the hand frame H. Pairs whose bounding spheres are farther apart than cutoff_m are
+/// skipped. Convex-convex distance via FCL (GJK/EPA), hidden behind this interface.
+class SelfCollisionChecker {
+ public:
+  explicit SelfCollisionChecker(const HandModel& model, bool include_palm = false,
+                                double cutoff_m = 0.01);
+  ~SelfCollisionChecker();
+  SelfCollisionChecker(SelfCollisionChecker&&) noexcept;
+  SelfCollisionChecker& operator=(SelfCollisionChecker&&) noexcept;
+
+  /// Appends one LinkDistance per close pair to *out (cleared first).
+  void Distances(const HandData& data, std::vector<LinkDistance>* out) const;
+  /// Link pairs checked (before the sphere cutoff).
+  const std::vector<std::pair<int, int>>& pairs() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Gradient of a LinkDistance from HandObjectDistances / HandTableDistances w.r.t. q and the
+/// wrist twist xi, with the witness point held fixed on the link and the object side fixed
+/// (the usual first-order distance derivative: direction . d p_link).
+void ObjectDistanceGradient(const HandModel& model, const HandData& data,
+                            const Eigen::Isometry3d& X_OH, const LinkDistance& d, DofGradient* d_dq,
+                            Eigen::Matrix<double, 1, 6>* d_dxi);
+
+/// Gradient of a self-collision LinkDistance w.r.t. q (wrist-independent):
+/// direction . (J_link(p_link) - J_other(p_other)).
+void SelfDistanceGradient(const HandModel& model, const HandData& data, const LinkDistance& d,
+                          DofGradient* d_dq);
+
+}  // namespace trigrasp::kinematics

@@ -19,3 +19,6 @@ endforeach()
 add_executable(trigrasp main.cc commands.cc ${TRIGRASP_CLI_COMMANDS})
 target_link_libraries(trigrasp PRIVATE trigrasp_json)
 target_compile_definitions(trigrasp PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+
+# The grasp viewer page (three.js bundled at build time) and its writer, in trigrasp_json.
+include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.cmake)

@@ -2,11 +2,10 @@
 /// @file
 /// Contact value types and the options of the grasp-quality evaluation (contract §2).
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace trigrasp::quality {
 

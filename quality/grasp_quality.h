@@ -3,10 +3,9 @@
 /// Full grasp-quality evaluation (contract §3): ray-shooting J (fast path) plus the Qhull-based
 /// Ferrari-Canny epsilon and wrench-space volume, with input validation.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "quality/contact.h"
 
@@ -19,8 +18,9 @@ struct GraspQuality {
   double J_normalized = -1.0;  ///< (s - d) / max(s, d).
   double s = 0.0;              ///< |PQ|.
   double d = 0.0;              ///< |PO|.
-  double epsilon = 0.0;        ///< Ferrari-Canny L1: distance from O to the nearest facet of W (0 if not FC).
-  double volume = 0.0;         ///< 6-D volume of W (0 when W is not full-dimensional).
+  double epsilon =
+      0.0;  ///< Ferrari-Canny L1: distance from O to the nearest facet of W (0 if not FC).
+  double volume = 0.0;  ///< 6-D volume of W (0 when W is not full-dimensional).
 };
 
 /// Checks a grasp and returns its contacts with normals normalised.

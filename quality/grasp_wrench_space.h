@@ -2,9 +2,8 @@
 /// @file
 /// Contact wrenches and the grasp wrench space points W (contract §2).
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "quality/contact.h"
 
@@ -22,12 +21,13 @@ int WrenchesPerContact(const QualityOptions& options);
 /// Soft-finger order: edge j gives columns 2j (+gamma) and 2j+1 (-gamma).
 /// The normal is used as given (not re-normalised). Options and frame are not validated.
 void ContactWrenches(const Contact& contact, const QualityOptions& options,
-                     const WrenchFrame& frame, Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> out);
+                     const WrenchFrame& frame,
+                     Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> out);
 
 /// All wrench points of a grasp, contact by contact (allocates; for reference paths and tests).
 Eigen::Matrix<double, 6, Eigen::Dynamic> GraspWrenchPoints(const std::vector<Contact>& contacts,
-                                                          const QualityOptions& options,
-                                                          const WrenchFrame& frame);
+                                                           const QualityOptions& options,
+                                                           const WrenchFrame& frame);
 
 /// Number of singular values of {w_k - P} (P their mean) at least 1e-9 times the largest
 /// (contract §3): the affine rank of the wrench points (JacobiSVD; allocates).

@@ -3,10 +3,9 @@
 /// Reference implementation of contract §3 with Qhull (reentrant C++ API): convex hull of W,
 /// ray-facet intersection, Ferrari-Canny epsilon and hull volume. Independent of the LP path.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "quality/contact.h"
 
@@ -14,9 +13,9 @@ namespace trigrasp::quality {
 
 /// Outcome of a Qhull hull computation.
 enum class HullStatus {
-  kOk,            ///< hull computed.
-  kRankDeficient, ///< affine rank < 6: no 6-D hull, not force closure, s = 0, volume = 0.
-  kQhullError,    ///< Qhull raised an error; `message` holds Qhull's text.
+  kOk,             ///< hull computed.
+  kRankDeficient,  ///< affine rank < 6: no 6-D hull, not force closure, s = 0, volume = 0.
+  kQhullError,     ///< Qhull raised an error; `message` holds Qhull's text.
 };
 
 /// Result of QhullRayShoot().
@@ -26,14 +25,16 @@ struct HullQuality {
   bool force_closure = false;  ///< s > d.
   double s = 0.0, d = 0.0;
   double J = -1.0, J_normalized = -1.0;
-  double epsilon = 0.0;  ///< distance from O to the nearest facet when O is strictly inside, else 0.
+  double epsilon =
+      0.0;  ///< distance from O to the nearest facet when O is strictly inside, else 0.
   double volume = 0.0;
   int facets = 0;
 };
 
 /// Hull-based evaluation of the wrench points (columns of `wrenches`, 6 x N).
 /// Never throws for degenerate input: Qhull errors become kQhullError. About 0.6 ms for N = 24.
-HullQuality QhullRayShoot(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches);
+HullQuality QhullRayShoot(
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches);
 
 /// Convenience: wrenches of the contacts (as given, not validated), then QhullRayShoot().
 HullQuality QhullRayShoot(const std::vector<Contact>& contacts, const QualityOptions& options,

@@ -16,13 +16,14 @@
 namespace trigrasp::quality {
 
 /// Largest number of contacts the fast path (and its gradients) supports.
-inline constexpr int kMaxContacts = 8;
+inline constexpr int kMaxContacts = 16;
 
 /// Outcome of the LP solve.
 enum class RayShootingStatus {
   kSolved,          ///< full affine rank; the LP was solved.
   kRankDeficient,   ///< affine rank < 6: not force closure, s = 0 (contract §3).
-  kIterationLimit,  ///< the simplex hit its iteration cap (not seen in practice); s from the last basis.
+  kIterationLimit,  ///< the simplex hit its iteration cap (not seen in practice); s from the last
+                    ///< basis.
 };
 
 /// Per-contact gradient block: column i = [d/d p_OC (3); d/d nhat_OC (3)] of contact i.
@@ -71,6 +72,10 @@ class RayShootingWorkspace {
   struct Impl;
 
  private:
+  friend RayShootingResult RayShoot(const Contact*, int, const QualityOptions&, const WrenchFrame&,
+                                    RayShootingWorkspace*, bool);
+  friend RayShootingResult RayShootWrenches(
+      const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>&, RayShootingWorkspace*);
   Impl* impl_;
 };
 
@@ -87,5 +92,12 @@ class RayShootingWorkspace {
 RayShootingResult RayShoot(const Contact* contacts, int n, const QualityOptions& options,
                            const WrenchFrame& frame, RayShootingWorkspace* workspace,
                            bool with_gradient = false);
+
+/// Ray shooting on given wrench points (columns of `wrenches`, 6 x N, N <= the workspace's
+/// capacity max_contacts x 2 x max_cone_edges): the same LP without contacts, so no gradients.
+/// @throws std::invalid_argument for N too large or non-finite entries.
+RayShootingResult RayShootWrenches(
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches,
+    RayShootingWorkspace* workspace);
 
 }  // namespace trigrasp::quality

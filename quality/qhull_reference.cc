@@ -1,0 +1,95 @@
+// Qhull reference path. Kept C++17: Qhull's C++ headers do not compile as C++20 with GCC 12.
+#include "quality/qhull_reference.h"
+
+#include <libqhullcpp/Qhull.h>
+#include <libqhullcpp/QhullError.h>
+#include <libqhullcpp/QhullFacet.h>
+#include <libqhullcpp/QhullFacetList.h>
+#include <libqhullcpp/QhullHyperplane.h>
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+
+#include "quality/grasp_wrench_space.h"
+
+namespace trigrasp::quality {
+
+namespace {
+constexpr double kZeroDistance = 1e-12;  // contract §3
+}  // namespace
+
+HullQuality QhullRayShoot(
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches) {
+  HullQuality out;
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> w = wrenches;  // contiguous, column-major
+  const int n = static_cast<int>(w.cols());
+  const Eigen::Matrix<double, 6, 1> p =
+      n > 0 ? Eigen::Matrix<double, 6, 1>(w.rowwise().mean()) : Eigen::Matrix<double, 6, 1>::Zero();
+  out.d = p.norm();
+  // Affine rank by a full SVD (independent of the fast path's QR + 6x6 SVD).
+  if (n < 7 || AffineRank(w) < 6) {
+    out.status = HullStatus::kRankDeficient;
+    return out;
+  }
+  // One Qhull object per call (reentrant); messages go to local streams, never to stderr.
+  std::ostringstream qhull_out, qhull_err;
+  try {
+    orgQhull::Qhull qhull;
+    qhull.setOutputStream(&qhull_out);
+    qhull.setErrorStream(&qhull_err);
+    // Qt: triangulated output (simplicial facets in 6-D).
+    qhull.runQhull("", 6, n, w.data(), "Qt");
+    const Eigen::Matrix<double, 6, 1> u =
+        out.d > 0.0 ? Eigen::Matrix<double, 6, 1>(-p / out.d)
+                    : Eigen::Matrix<double, 6, 1>(Eigen::Matrix<double, 6, 1>::Unit(0));
+    double s = std::numeric_limits<double>::infinity();
+    double nearest = std::numeric_limits<double>::infinity();
+    int facets = 0;
+    for (const orgQhull::QhullFacet& facet : qhull.facetList()) {
+      const orgQhull::QhullHyperplane plane = facet.hyperplane();
+      // Qhull: unit normal nf, offset o, inside points satisfy nf.x + o <= 0.
+      const Eigen::Map<const Eigen::Matrix<double, 6, 1>> nf(plane.coordinates());
+      const double offset = plane.offset();
+      ++facets;
+      nearest = std::min(nearest, -offset);  // signed distance from O to the facet plane
+      const double along = nf.dot(u);
+      if (along > 0.0) {
+        // P + tau u reaches the plane at tau = -(nf.P + o) / (nf.u).
+        s = std::min(s, -(nf.dot(p) + offset) / along);
+      }
+    }
+    out.facets = facets;
+    out.s = s;
+    out.volume = qhull.volume();
+    out.force_closure = out.s > out.d;
+    out.epsilon = out.force_closure ? std::max(0.0, nearest) : 0.0;
+    if (out.d <= kZeroDistance) {
+      out.J = std::numeric_limits<double>::infinity();
+      out.J_normalized = 1.0;
+    } else {
+      out.J = (out.s - out.d) / out.d;
+      out.J_normalized = (out.s - out.d) / std::max(out.s, out.d);
+    }
+    out.status = HullStatus::kOk;
+  } catch (const std::exception& e) {
+    HullQuality failed;
+    failed.status = HullStatus::kQhullError;
+    failed.d = out.d;
+    failed.message = e.what();
+    // Keep it one line.
+    for (char& c : failed.message) {
+      if (c == '\n') c = ' ';
+    }
+    return failed;
+  }
+  return out;
+}
+
+HullQuality QhullRayShoot(const std::vector<Contact>& contacts, const QualityOptions& options,
+                          const WrenchFrame& frame) {
+  return QhullRayShoot(GraspWrenchPoints(contacts, options, frame));
+}
+
+}  // namespace trigrasp::quality

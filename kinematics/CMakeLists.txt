@@ -1,0 +1,12 @@
+# trigrasp::kinematics — URDF hands, forward/inverse kinematics, link collision geometry.
+set(TRIGRASP_KINEMATICS_SOURCES
+  hand_model.cc
+  forward_kinematics.cc
+  internal/convex_hull.cc
+  internal/mesh_io.cc
+)
+trigrasp_library(kinematics
+  SOURCES ${TRIGRASP_KINEMATICS_SOURCES}
+  DEPS Eigen3::Eigen
+  PRIVATE_DEPS urdfdom::urdfdom_model Qhull::qhullcpp Qhull::qhull_r assimp::assimp
+               nlohmann_json::nlohmann_json)

@@ -1,0 +1,109 @@
+#include "kinematics/internal/convex_hull.h"
+
+#include <libqhullcpp/Qhull.h>
+#include <libqhullcpp/QhullError.h>
+#include <libqhullcpp/QhullFacet.h>
+#include <libqhullcpp/QhullFacetList.h>
+#include <libqhullcpp/QhullVertex.h>
+#include <libqhullcpp/QhullVertexSet.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace trigrasp::kinematics::internal {
+
+LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::string& what) {
+  if (points.cols() < 4) throw std::invalid_argument(what + ": fewer than 4 collision points");
+  LinkHull hull;
+  std::vector<std::array<int, 3>> tris;
+  std::vector<Eigen::Vector4d> planes;
+  std::map<int, int> vertex_index;  // qhull point id -> hull vertex index
+  std::vector<Eigen::Vector3d> verts;
+  try {
+    orgQhull::Qhull qh;
+    qh.runQhull("", 3, static_cast<int>(points.cols()), points.data(), "Qt");
+    for (const orgQhull::QhullFacet& f : qh.facetList()) {
+      if (!f.isGood()) continue;
+      const orgQhull::QhullHyperplane h = f.hyperplane();
+      const Eigen::Vector3d n(h.coordinates()[0], h.coordinates()[1], h.coordinates()[2]);
+      std::array<int, 3> t{};
+      int k = 0;
+      for (const orgQhull::QhullVertex& v : f.vertices()) {
+        if (k >= 3) break;
+        const int id = v.point().id();
+        auto it = vertex_index.find(id);
+        if (it == vertex_index.end()) {
+          it = vertex_index.emplace(id, static_cast<int>(verts.size())).first;
+          verts.push_back(points.col(id));
+        }
+        t[k++] = it->second;
+      }
+      if (k != 3) continue;
+      // Orient counter-clockwise seen from outside (along the outward facet normal).
+      const Eigen::Vector3d e = (verts[t[1]] - verts[t[0]]).cross(verts[t[2]] - verts[t[0]]);
+      if (e.dot(n) < 0) std::swap(t[1], t[2]);
+      tris.push_back(t);
+      planes.emplace_back(n.x(), n.y(), n.z(), h.offset());
+    }
+  } catch (const orgQhull::QhullError& e) {
+    throw std::invalid_argument(what + ": convex hull failed (" + e.what() + ")");
+  }
+  if (tris.empty()) throw std::invalid_argument(what + ": empty convex hull");
+  hull.vertices.resize(3, verts.size());
+  for (size_t i = 0; i < verts.size(); ++i) hull.vertices.col(i) = verts[i];
+  hull.triangles.resize(3, tris.size());
+  hull.planes.resize(4, planes.size());
+  for (size_t i = 0; i < tris.size(); ++i) {
+    hull.triangles.col(i) = Eigen::Vector3i(tris[i][0], tris[i][1], tris[i][2]);
+    hull.planes.col(i) = planes[i];
+  }
+
+  // Samples: vertices, points along each edge, and interior grid points of each triangle.
+  std::vector<Eigen::Vector3d> samples(verts.begin(), verts.end());
+  std::set<std::pair<int, int>> edges;
+  for (const auto& t : tris) {
+    const Eigen::Vector3d &a = verts[t[0]], &b = verts[t[1]], &c = verts[t[2]];
+    for (int e = 0; e < 3; ++e) {
+      const int i0 = std::min(t[e], t[(e + 1) % 3]), i1 = std::max(t[e], t[(e + 1) % 3]);
+      if (!edges.insert({i0, i1}).second) continue;
+      const int k = static_cast<int>(std::ceil((verts[i1] - verts[i0]).norm() / spacing));
+      for (int s = 1; s < k; ++s) {
+        samples.push_back(verts[i0] + (verts[i1] - verts[i0]) * (double(s) / k));
+      }
+    }
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int k = static_cast<int>(std::ceil(longest / spacing));
+    for (int i = 1; i < k; ++i) {
+      for (int j = 1; i + j < k; ++j) {
+        samples.push_back(a + (b - a) * (double(i) / k) + (c - a) * (double(j) / k));
+      }
+    }
+  }
+  // Thin out: keep the first sample (vertices come first) in each cubic cell of 0.7 * spacing,
+  // so curved hulls with many vertices do not get thousands of nearly coincident samples.
+  const double cell = 0.7 * spacing;
+  std::set<std::array<long, 3>> used;
+  std::vector<Eigen::Vector3d> kept;
+  for (const auto& p : samples) {
+    const std::array<long, 3> key = {std::lround(std::floor(p.x() / cell)),
+                                     std::lround(std::floor(p.y() / cell)),
+                                     std::lround(std::floor(p.z() / cell))};
+    if (used.insert(key).second) kept.push_back(p);
+  }
+  hull.samples.resize(3, kept.size());
+  for (size_t i = 0; i < kept.size(); ++i) hull.samples.col(i) = kept[i];
+
+  const Eigen::Vector3d lo = hull.vertices.rowwise().minCoeff();
+  const Eigen::Vector3d hi = hull.vertices.rowwise().maxCoeff();
+  hull.center = 0.5 * (lo + hi);
+  hull.radius = (hull.vertices.colwise() - hull.center).colwise().norm().maxCoeff();
+  return hull;
+}
+
+}  // namespace trigrasp::kinematics::internal

@@ -1,0 +1,167 @@
+#include "opt/margin_nlp.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "opt/internal/margin_core.h"
+
+namespace trigrasp::opt {
+namespace internal {
+
+MarginCore::MarginCore(MarginProblem* problem, const MarginSettings& settings)
+    : problem_(problem), settings_(settings) {
+  if (problem == nullptr) throw std::invalid_argument("MarginCore: problem is null");
+  nz_ = problem->num_params();
+  nc_ = problem->num_contacts();
+  ng_ = problem->num_constraints();
+  m_ = settings.wrench.cone_edges;
+  if (nz_ < 0 || nc_ <= 0 || ng_ < 0 || m_ < 1) {
+    throw std::invalid_argument("MarginCore: problem sizes (num_params, num_contacts, cone_edges)");
+  }
+  nw_ = nc_ * m_;
+  x_cache_.assign(num_variables(), 0.0);
+  contacts_.resize(nc_);
+  for (ContactJet& c : contacts_) {
+    c.dp_dz.setZero(3, nz_);
+    c.dn_dz.setZero(3, nz_);
+  }
+  jets_.resize(m_);
+  w_.setZero(6, nw_);
+  dw_dz_.assign(nw_, Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nz_));
+  dP_dz_.setZero(6, nz_);
+  z_.setZero(nz_);
+  lambda_.setZero(nw_);
+  g_.setZero(ng_);
+  dg_dz_.setZero(ng_, nz_);
+}
+
+bool MarginCore::Update(const double* x) {
+  const int n = num_variables();
+  if (cache_valid_ && std::memcmp(x, x_cache_.data(), sizeof(double) * n) == 0) return cache_ok_;
+  std::copy(x, x + n, x_cache_.begin());
+  cache_valid_ = true;
+  z_ = Eigen::Map<const Eigen::VectorXd>(x, nz_);
+  lambda_ = Eigen::Map<const Eigen::VectorXd>(x + nz_, nw_);
+  t_ = x[nz_ + nw_];
+  cache_ok_ = problem_->Evaluate(z_, &contacts_, &g_, &dg_dz_);
+  if (!cache_ok_) return false;
+  dP_dz_.setZero();
+  for (int c = 0; c < nc_; ++c) {
+    const ContactJet& cj = contacts_[c];
+    ContactWrenchJets(cj.p_OC, cj.nhat_OC, settings_.wrench, &jets_);
+    for (int j = 0; j < m_; ++j) {
+      const int k = c * m_ + j;
+      w_.col(k) = jets_[j].w;
+      dw_dz_[k].noalias() = jets_[j].dw_dp * cj.dp_dz;
+      dw_dz_[k].noalias() += jets_[j].dw_dn * cj.dn_dz;
+      dP_dz_ += dw_dz_[k];
+    }
+  }
+  dP_dz_ /= nw_;
+  return true;
+}
+
+void MarginCore::Constraints(double* g) const {
+  // Σ_k (λ_k − (1 − t)/N) w_k = Σ λ_k w_k − (1 − t) P.
+  const double base = (1.0 - t_) / nw_;
+  Eigen::Matrix<double, 6, 1> ray = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int k = 0; k < nw_; ++k) ray += (lambda_[k] - base) * w_.col(k);
+  for (int i = 0; i < 6; ++i) g[i] = ray[i];
+  g[6] = lambda_.sum();
+  for (int i = 0; i < ng_; ++i) g[7 + i] = g_[i];
+}
+
+void MarginCore::JacobianStructure(int* rows, int* cols) const {
+  int e = 0;
+  const int n = num_variables();
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < n; ++j, ++e) {
+      rows[e] = i;
+      cols[e] = j;
+    }
+  }
+  for (int k = 0; k < nw_; ++k, ++e) {
+    rows[e] = 6;
+    cols[e] = nz_ + k;
+  }
+  for (int i = 0; i < ng_; ++i) {
+    for (int j = 0; j < nz_; ++j, ++e) {
+      rows[e] = 7 + i;
+      cols[e] = j;
+    }
+  }
+}
+
+void MarginCore::JacobianValues(double* values) const {
+  const double base = (1.0 - t_) / nw_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> d_dz =
+      Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nz_);
+  for (int k = 0; k < nw_; ++k) d_dz += (lambda_[k] - base) * dw_dz_[k];
+  Eigen::Matrix<double, 6, 1> P = w_.rowwise().mean();
+  const int n = num_variables();
+  int e = 0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < nz_; ++j) values[e + j] = d_dz(i, j);
+    for (int k = 0; k < nw_; ++k) values[e + nz_ + k] = w_(i, k);
+    values[e + nz_ + nw_] = P[i];  // d/dt of (t/N) Σ w_k
+    e += n;
+  }
+  for (int k = 0; k < nw_; ++k, ++e) values[e] = 1.0;
+  for (int i = 0; i < ng_; ++i) {
+    for (int j = 0; j < nz_; ++j, ++e) values[e] = dg_dz_(i, j);
+  }
+}
+
+void MarginCore::HessianStructure(int* rows, int* cols) const {
+  int e = 0;
+  for (int j = 0; j < nz_; ++j, ++e) {
+    rows[e] = j;
+    cols[e] = j;
+  }
+  for (int k = 0; k < nw_; ++k) {
+    for (int j = 0; j < nz_; ++j, ++e) {
+      rows[e] = nz_ + k;
+      cols[e] = j;
+    }
+  }
+  for (int j = 0; j < nz_; ++j, ++e) {
+    rows[e] = nz_ + nw_;
+    cols[e] = j;
+  }
+}
+
+void MarginCore::HessianValues(const double* y, double* values) const {
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> y_ray(y);
+  int e = 0;
+  for (int j = 0; j < nz_; ++j, ++e) values[e] = settings_.proximal_weight;
+  // ∂²(yᵀ G)/∂λ_k ∂z = yᵀ ∂w_k/∂z ; ∂²(yᵀ G)/∂t ∂z = yᵀ ∂P/∂z.
+  for (int k = 0; k < nw_; ++k) {
+    const Eigen::RowVectorXd row = y_ray.transpose() * dw_dz_[k];
+    for (int j = 0; j < nz_; ++j, ++e) values[e] = row[j];
+  }
+  const Eigen::RowVectorXd row_t = y_ray.transpose() * dP_dz_;
+  for (int j = 0; j < nz_; ++j, ++e) values[e] = row_t[j];
+}
+
+}  // namespace internal
+
+bool EvaluateMarginNlp(MarginProblem* problem, const MarginSettings& settings,
+                       const Eigen::VectorXd& x, MarginEvaluation* out) {
+  internal::MarginCore core(problem, settings);
+  if (x.size() != core.num_variables()) {
+    throw std::invalid_argument("EvaluateMarginNlp: x has the wrong size");
+  }
+  if (!core.Update(x.data())) return false;
+  out->constraints.resize(core.num_constraints());
+  core.Constraints(out->constraints.data());
+  std::vector<int> rows(core.jacobian_nonzeros()), cols(core.jacobian_nonzeros());
+  std::vector<double> values(core.jacobian_nonzeros());
+  core.JacobianStructure(rows.data(), cols.data());
+  core.JacobianValues(values.data());
+  out->jacobian.setZero(core.num_constraints(), core.num_variables());
+  for (size_t e = 0; e < values.size(); ++e) out->jacobian(rows[e], cols[e]) += values[e];
+  return true;
+}
+
+}  // namespace trigrasp::opt

@@ -1,0 +1,22 @@
+# trigrasp::meshes — objects: loading, primitives, ray casting, signed distance, fitting, collision.
+trigrasp_library(meshes
+  SOURCES
+    triangle_mesh.cc
+    mesh_analysis.cc
+    primitives.cc
+    ray_cast.cc
+    signed_distance.cc
+    object_model.cc
+    procedural.cc
+    internal/geometry.cc
+    internal/normals.cc
+    internal/revolution.cc
+  DEPS
+    Eigen3::Eigen
+  PRIVATE_DEPS
+    assimp::assimp
+    embree
+    fcl
+    Qhull::qhullcpp
+    Qhull::qhull_r
+)

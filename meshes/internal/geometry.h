@@ -1,0 +1,87 @@
+#pragma once
+// Private geometry helpers of trigrasp::meshes: AABB tree, closest points, hulls, enclosing balls.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "meshes/triangle_mesh.h"
+
+namespace trigrasp::meshes::internal {
+
+/// Flat AABB tree over boxes (one per primitive); leaves hold up to kLeafSize primitives.
+class AabbTree {
+ public:
+  static constexpr int kLeafSize = 4;
+  static constexpr int kMaxDepth = 64;
+
+  struct Node {
+    Eigen::AlignedBox3d box;
+    int left = -1;  ///< child index, or -1 for a leaf.
+    int right = -1;
+    int begin = 0;  ///< leaf: range in order().
+    int end = 0;
+  };
+
+  AabbTree() = default;
+  /// Builds by median split along the largest extent of the centroid bounds.
+  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<int>& order() const { return order_; }
+  bool empty() const { return nodes_.empty(); }
+
+ private:
+  int Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Eigen::Vector3d>& centres,
+            int begin, int end, int depth);
+  std::vector<Node> nodes_;
+  std::vector<int> order_;
+};
+
+/// Bounding boxes of the mesh triangles.
+std::vector<Eigen::AlignedBox3d> TriangleBoxes(const TriangleMesh& mesh);
+
+/// Which feature of a triangle the closest point lies on.
+enum class TriangleFeature { kFace, kEdge01, kEdge12, kEdge20, kVertex0, kVertex1, kVertex2 };
+
+/// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                       TriangleFeature* feature);
+
+/// Squared distance from p to the box (0 inside).
+inline double SquaredDistanceToBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
+  Eigen::Vector3d d = (box.min() - p).cwiseMax(p - box.max()).cwiseMax(0.0);
+  return d.squaredNorm();
+}
+
+/// Convex hull (Qhull, triangulated facets, outward): vertices and triangles re-indexed densely.
+/// @throws std::invalid_argument("<what>: ...") when Qhull fails (e.g. flat or < 4 points).
+TriangleMesh ConvexHull(const Eigen::Matrix3Xd& points, const char* what);
+
+/// Minimum enclosing circle of 2-D points (Welzl, deterministic shuffle). Returns centre, radius.
+std::pair<Eigen::Vector2d, double> MinEnclosingCircle(const std::vector<Eigen::Vector2d>& points);
+
+/// Minimum enclosing sphere of 3-D points (Welzl, move-to-front). Returns centre, radius.
+std::pair<Eigen::Vector3d, double> MinEnclosingSphere(const std::vector<Eigen::Vector3d>& points);
+
+/// 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
+std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> points);
+
+/// Minimum-area enclosing rectangle of a CCW convex polygon (rotating calipers over edges).
+/// Returns the unit direction of one side (the other is its perpendicular), and the area.
+struct Rectangle2d {
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
+  double area = 0;
+};
+Rectangle2d MinAreaRectangle(const std::vector<Eigen::Vector2d>& hull);
+
+/// A right-handed orthonormal frame whose third column is `z` (unit); the first column is the
+/// unit projection of the most perpendicular coordinate axis.
+Eigen::Matrix3d FrameFromAxis(const Eigen::Vector3d& z);
+
+/// Self-intersecting triangle pairs (sharing no vertex index; touching does not count).
+int CountSelfIntersections(const TriangleMesh& mesh);
+
+}  // namespace trigrasp::meshes::internal

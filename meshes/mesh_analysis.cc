@@ -1,0 +1,90 @@
+// AnalyzeMesh: edge topology, shells and self-intersections.
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "meshes/internal/geometry.h"
+#include "meshes/triangle_mesh.h"
+
+namespace trigrasp::meshes {
+namespace {
+
+int FindRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+}  // namespace
+
+MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
+  MeshLoadReport r;
+  // Edges by vertex index: (low, high, +1 if stored low->high else -1).
+  struct Edge {
+    std::int64_t key;
+    int dir;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * mesh.num_triangles());
+  const std::int64_t nv = mesh.num_vertices();
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
+      const std::int64_t lo = std::min(a, b), hi = std::max(a, b);
+      edges.push_back({lo * nv + hi, a < b ? 1 : -1});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.key < y.key; });
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    int sum = 0;
+    while (j < edges.size() && edges[j].key == edges[i].key) sum += edges[j++].dir;
+    const size_t n = j - i;
+    if (n == 1) ++r.boundary_edges;
+    if (n >= 3) ++r.non_manifold_edges;
+    if (n == 2 && sum != 0) ++r.inconsistent_edges;
+    i = j;
+  }
+  // Shells: connected components of triangles through shared vertex indices.
+  std::vector<int> parent(mesh.num_vertices());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    const int a = FindRoot(parent, mesh.triangles(0, t));
+    for (int k = 1; k < 3; ++k) {
+      const int b = FindRoot(parent, mesh.triangles(k, t));
+      if (a != b) parent[b] = a;
+    }
+  }
+  std::vector<char> is_root(mesh.num_vertices(), 0);
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    is_root[FindRoot(parent, mesh.triangles(0, t))] = 1;
+  r.shells = static_cast<int>(std::count(is_root.begin(), is_root.end(), 1));
+  r.self_intersections = internal::CountSelfIntersections(mesh);
+  r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && r.inconsistent_edges == 0 &&
+             mesh.num_triangles() > 0;
+  r.watertight = r.closed && r.self_intersections == 0;
+  if (r.boundary_edges > 0) {
+    r.warnings.push_back("open surface: " + std::to_string(r.boundary_edges) + " boundary edges");
+  }
+  if (r.non_manifold_edges > 0) {
+    r.warnings.push_back(std::to_string(r.non_manifold_edges) +
+                         " non-manifold edges (used by 3 or more triangles)");
+  }
+  if (r.inconsistent_edges > 0) {
+    r.warnings.push_back(std::to_string(r.inconsistent_edges) +
+                         " edges with inconsistent triangle orientation");
+  }
+  if (r.self_intersections > 0) {
+    r.warnings.push_back(std::to_string(r.self_intersections) +
+                         " self-intersecting triangle pairs");
+  }
+  if (r.shells > 1) r.warnings.push_back(std::to_string(r.shells) + " separate shells");
+  return r;
+}
+
+}  // namespace trigrasp::meshes

@@ -1,0 +1,205 @@
+#include "meshes/object_model.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include "meshes/procedural.h"
+
+#ifndef TRIGRASP_SOURCE_DIR
+#error "TRIGRASP_SOURCE_DIR must be defined by the build"
+#endif
+
+namespace trigrasp::meshes {
+
+struct ObjectModel::Impl {
+  TriangleMesh mesh;
+  std::string source;
+  MeshLoadReport report;
+  std::optional<Primitive> analytic;
+  std::optional<MeshRayCaster> caster;
+  std::optional<MeshDistanceField> field;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double torque_scale = 0;
+  Eigen::AlignedBox3d bounds;
+  bool solid = false;
+  double volume = 0;
+  double area = 0;
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+};
+
+namespace {
+
+// Eigen-decomposition of a symmetric inertia: ascending moments, right-handed axes.
+void PrincipalAxes(const Eigen::Matrix3d& inertia, Eigen::Matrix3d* axes,
+                   Eigen::Vector3d* moments) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
+  *axes = eig.eigenvectors();
+  *moments = eig.eigenvalues();
+  if (axes->determinant() < 0) axes->col(2) *= -1;
+}
+
+double MaxVertexDistance(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
+  double r = 0;
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    for (int k = 0; k < 3; ++k)
+      r = std::max(r, (mesh.vertices.col(mesh.triangles(k, t)) - c).norm());
+  return r;
+}
+
+}  // namespace
+
+ObjectModel::ObjectModel(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source) {
+  ValidateMesh(mesh, "object '" + source + "'");
+  MeshLoadReport report = AnalyzeMesh(mesh);
+  return FromMesh(std::move(mesh), std::move(source), std::move(report));
+}
+
+ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source, MeshLoadReport report) {
+  ValidateMesh(mesh, "object '" + source + "'");
+  auto impl = std::make_shared<Impl>();
+  MeshMassProperties mp = ComputeMassProperties(mesh, true);
+  if (report.closed && mp.volume < 0) {
+    // Closed but inside out: flip every triangle so normals point outward.
+    mesh.triangles.row(1).swap(mesh.triangles.row(2));
+    report.warnings.push_back("triangles were oriented inward; orientation flipped");
+    mp = ComputeMassProperties(mesh, true);
+  }
+  impl->solid = report.closed && mp.volume > 0;
+  if (!impl->solid) mp = ComputeMassProperties(mesh, false);
+  impl->volume = impl->solid ? mp.volume : 0.0;
+  impl->area = mp.area;
+  impl->center = impl->solid ? mp.volume_centroid : mp.surface_centroid;
+  PrincipalAxes(mp.inertia, &impl->axes, &impl->moments);
+  impl->torque_scale = MaxVertexDistance(mesh, impl->center);
+  impl->bounds = MeshBounds(mesh);
+  impl->caster.emplace(mesh);
+  impl->field.emplace(mesh);
+  impl->mesh = std::move(mesh);
+  impl->source = std::move(source);
+  impl->report = std::move(report);
+  return ObjectModel(std::move(impl));
+}
+
+ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string source,
+                                       int resolution) {
+  std::string error;
+  if (!IsValidShape(primitive.shape, &error)) {
+    throw std::invalid_argument("object '" + source + "': " + error);
+  }
+  auto impl = std::make_shared<Impl>();
+  impl->mesh = Tessellate(primitive, resolution);
+  impl->report = AnalyzeMesh(impl->mesh);
+  impl->analytic = primitive;
+  impl->solid = true;
+  impl->volume = Volume(primitive.shape);
+  impl->area = SurfaceArea(primitive.shape);
+  impl->center = primitive.X_OP.translation();
+  impl->torque_scale = Circumradius(primitive.shape);
+  impl->bounds = PrimitiveBounds(primitive);
+  // Principal axes: the primitive's own axes, ordered by the moments of the tessellation.
+  const MeshMassProperties mp = ComputeMassProperties(impl->mesh, true);
+  const Eigen::Matrix3d R = primitive.X_OP.linear();
+  const Eigen::Vector3d diag = (R.transpose() * mp.inertia * R).diagonal();
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int a, int b) { return diag[a] < diag[b]; });
+  for (int k = 0; k < 3; ++k) {
+    impl->axes.col(k) = R.col(order[k]);
+    impl->moments[k] = diag[order[k]];
+  }
+  if (impl->axes.determinant() < 0) impl->axes.col(2) *= -1;
+  impl->caster.emplace(impl->mesh);
+  impl->field.emplace(impl->mesh);
+  impl->source = std::move(source);
+  return ObjectModel(std::move(impl));
+}
+
+const TriangleMesh& ObjectModel::mesh() const { return impl_->mesh; }
+const std::string& ObjectModel::source() const { return impl_->source; }
+const MeshLoadReport& ObjectModel::report() const { return impl_->report; }
+Eigen::Vector3d ObjectModel::center() const { return impl_->center; }
+double ObjectModel::torque_scale() const { return impl_->torque_scale; }
+Eigen::AlignedBox3d ObjectModel::bounds() const { return impl_->bounds; }
+bool ObjectModel::solid() const { return impl_->solid; }
+double ObjectModel::volume() const { return impl_->volume; }
+double ObjectModel::surface_area() const { return impl_->area; }
+Eigen::Matrix3d ObjectModel::principal_axes() const { return impl_->axes; }
+Eigen::Vector3d ObjectModel::principal_moments() const { return impl_->moments; }
+const std::optional<Primitive>& ObjectModel::analytic() const { return impl_->analytic; }
+const MeshRayCaster& ObjectModel::ray_caster() const { return *impl_->caster; }
+const MeshDistanceField& ObjectModel::distance_field() const { return *impl_->field; }
+
+std::optional<RayHit> ObjectModel::CastRay(const Eigen::Vector3d& origin,
+                                           const Eigen::Vector3d& dir, double t_max) const {
+  if (impl_->analytic) return IntersectRay(*impl_->analytic, origin, dir, t_max);
+  return impl_->caster->CastRay(origin, dir, t_max);
+}
+
+SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ) const {
+  if (impl_->analytic) return PrimitiveSignedDistance(*impl_->analytic, p_OQ);
+  return impl_->field->SignedDistance(p_OQ);
+}
+
+std::string BundledYcbFolder() { return std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb"; }
+
+namespace {
+
+bool HasMeshExtension(const std::string& s) {
+  const size_t dot = s.find_last_of('.');
+  if (dot == std::string::npos) return false;
+  std::string ext = s.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == "obj" || ext == "stl" || ext == "ply";
+}
+
+// "013_apple" or "apple" -> bundled file, or "" if none.
+std::string FindBundled(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path folder = BundledYcbFolder();
+  if (fs::exists(folder / (name + ".obj"), ec)) return (folder / (name + ".obj")).string();
+  std::string match;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string stem = entry.path().stem().string();
+    const size_t us = stem.find('_');
+    if (entry.path().extension() == ".obj" && us != std::string::npos &&
+        stem.substr(us + 1) == name) {
+      match = entry.path().string();
+    }
+  }
+  return match;
+}
+
+}  // namespace
+
+ObjectModel LoadObject(const std::string& path_or_spec, const MeshLoadOptions& options) {
+  if (LooksLikePrimitiveSpec(path_or_spec)) {
+    return ObjectModel::FromPrimitive(ParsePrimitiveSpec(path_or_spec), path_or_spec);
+  }
+  if (path_or_spec == "cup") return ObjectModel::FromMesh(MakeCup(), "cup");
+  if (path_or_spec == "flask") return ObjectModel::FromMesh(MakeFlask(), "flask");
+  std::error_code ec;
+  const bool is_file = std::filesystem::exists(path_or_spec, ec);
+  std::string path = path_or_spec;
+  if (!is_file && !HasMeshExtension(path_or_spec) && path_or_spec.find('/') == std::string::npos &&
+      !path_or_spec.empty()) {
+    path = FindBundled(path_or_spec);
+    if (path.empty()) {
+      throw std::invalid_argument(
+          "object '" + path_or_spec +
+          "': no such file, not a primitive spec (box:sx,sy,sz, sphere:r, cylinder:r,h, "
+          "cone:rb,rt,h), not 'cup'/'flask' nor a bundled YCB name");
+    }
+  }
+  MeshLoadReport report;
+  TriangleMesh mesh = LoadMesh(path, options, &report);
+  return ObjectModel::FromMesh(std::move(mesh), path_or_spec, std::move(report));
+}
+
+}  // namespace trigrasp::meshes

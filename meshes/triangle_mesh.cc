@@ -1,0 +1,378 @@
+#include "meshes/triangle_mesh.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace trigrasp::meshes {
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Extension(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return Lower(path.substr(dot + 1));
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::invalid_argument("mesh '" + path + "': " + what);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) Fail(path, "read error");
+  return ss.str();
+}
+
+TriangleMesh FromVectors(const std::vector<double>& v, const std::vector<int>& f) {
+  TriangleMesh m;
+  m.vertices = Eigen::Map<const Eigen::Matrix3Xd>(v.data(), 3, static_cast<int>(v.size() / 3));
+  m.triangles = Eigen::Map<const Eigen::Matrix3Xi>(f.data(), 3, static_cast<int>(f.size() / 3));
+  return m;
+}
+
+// ---- OBJ: own reader keeping the file's vertex indexing (assimp would unroll face corners) ----
+TriangleMesh ReadObj(const std::string& path) {
+  const std::string text = ReadFile(path);
+  std::vector<double> v;
+  std::vector<int> f;
+  std::vector<int> poly;
+  size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_no;
+    const char* s = text.c_str() + pos;
+    const char* e = text.c_str() + end;
+    pos = end + 1;
+    while (s < e && (*s == ' ' || *s == '\t')) ++s;
+    if (e - s < 2) continue;
+    if (s[0] == 'v' && (s[1] == ' ' || s[1] == '\t')) {
+      const char* p = s + 2;
+      for (int k = 0; k < 3; ++k) {
+        char* next = nullptr;
+        const double x = std::strtod(p, &next);
+        if (next == p || next > e) {
+          Fail(path, "line " + std::to_string(line_no) + ": vertex needs 3 numbers");
+        }
+        v.push_back(x);
+        p = next;
+      }
+    } else if (s[0] == 'f' && (s[1] == ' ' || s[1] == '\t')) {
+      poly.clear();
+      const char* p = s + 2;
+      while (p < e) {
+        while (p < e && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+        if (p >= e) break;
+        char* next = nullptr;
+        const long idx = std::strtol(p, &next, 10);
+        if (next == p) Fail(path, "line " + std::to_string(line_no) + ": bad face index");
+        const long nv = static_cast<long>(v.size() / 3);
+        const long resolved = idx > 0 ? idx - 1 : nv + idx;  // negative = relative
+        if (idx == 0 || resolved < 0 || resolved >= nv) {
+          Fail(path, "line " + std::to_string(line_no) + ": face index " + std::to_string(idx) +
+                         " out of range (" + std::to_string(nv) + " vertices so far)");
+        }
+        poly.push_back(static_cast<int>(resolved));
+        p = next;
+        while (p < e && *p != ' ' && *p != '\t' && *p != '\r') ++p;  // skip /vt/vn
+      }
+      if (poly.size() < 3)
+        Fail(path, "line " + std::to_string(line_no) + ": face needs 3 vertices");
+      for (size_t k = 1; k + 1 < poly.size(); ++k) {  // fan triangulation
+        f.push_back(poly[0]);
+        f.push_back(poly[k]);
+        f.push_back(poly[k + 1]);
+      }
+    }
+  }
+  return FromVectors(v, f);
+}
+
+// ---- binary STL: own reader (assimp takes a binary file whose header says "solid" for ASCII) ----
+bool IsBinaryStl(const std::string& data) {
+  if (data.size() < 84) return false;
+  std::uint32_t n = 0;
+  std::memcpy(&n, data.data() + 80, 4);
+  return data.size() == 84 + 50 * static_cast<std::uint64_t>(n);
+}
+
+// STL has no indexing: join corners with bit-identical coordinates (first occurrence order).
+TriangleMesh JoinIdenticalCorners(const std::vector<double>& corners) {
+  std::map<std::tuple<double, double, double>, int> index;
+  std::vector<double> v;
+  std::vector<int> f;
+  for (size_t i = 0; i + 2 < corners.size(); i += 3) {
+    auto key = std::make_tuple(corners[i], corners[i + 1], corners[i + 2]);
+    auto [it, inserted] = index.emplace(key, static_cast<int>(v.size() / 3));
+    if (inserted) {
+      v.push_back(corners[i]);
+      v.push_back(corners[i + 1]);
+      v.push_back(corners[i + 2]);
+    }
+    f.push_back(it->second);
+  }
+  return FromVectors(v, f);
+}
+
+TriangleMesh ReadBinaryStl(const std::string& data) {
+  std::uint32_t n = 0;
+  std::memcpy(&n, data.data() + 80, 4);
+  std::vector<double> corners;
+  corners.reserve(9 * static_cast<size_t>(n));
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const char* rec = data.data() + 84 + 50 * static_cast<size_t>(t) + 12;  // skip the normal
+    for (int k = 0; k < 9; ++k) {
+      float x = 0;
+      std::memcpy(&x, rec + 4 * k, 4);
+      corners.push_back(static_cast<double>(x));
+    }
+  }
+  return JoinIdenticalCorners(corners);
+}
+
+// ---- assimp (ASCII STL, PLY) without vertex joining ----
+TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
+  Assimp::Importer importer;
+  // Keep points and lines out; no JoinIdenticalVertices (file indexing kept).
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (scene == nullptr) Fail(path, std::string("cannot parse: ") + importer.GetErrorString());
+  std::vector<double> v;
+  std::vector<int> f;
+  std::vector<double> corners;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const int base = static_cast<int>(v.size() / 3);
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+      v.push_back(mesh->mVertices[i].x);
+      v.push_back(mesh->mVertices[i].y);
+      v.push_back(mesh->mVertices[i].z);
+    }
+    for (unsigned i = 0; i < mesh->mNumFaces; ++i) {
+      const aiFace& face = mesh->mFaces[i];
+      if (face.mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) {
+        const unsigned idx = face.mIndices[k];
+        if (idx >= mesh->mNumVertices) Fail(path, "face index out of range");
+        f.push_back(base + static_cast<int>(idx));
+        if (join_corners) {
+          corners.push_back(mesh->mVertices[idx].x);
+          corners.push_back(mesh->mVertices[idx].y);
+          corners.push_back(mesh->mVertices[idx].z);
+        }
+      }
+    }
+  }
+  if (join_corners) return JoinIdenticalCorners(corners);
+  return FromVectors(v, f);
+}
+
+}  // namespace
+
+void ValidateMesh(const TriangleMesh& mesh, const std::string& what) {
+  if (mesh.num_triangles() == 0) throw std::invalid_argument(what + ": mesh has no triangles");
+  if (!mesh.vertices.allFinite()) {
+    throw std::invalid_argument(what + ": mesh has NaN or infinite vertex coordinates");
+  }
+  if (mesh.triangles.minCoeff() < 0 || mesh.triangles.maxCoeff() >= mesh.num_vertices()) {
+    throw std::invalid_argument(what + ": triangle index out of range");
+  }
+}
+
+int DropDegenerateTriangles(TriangleMesh* mesh) {
+  int kept = 0;
+  const int n = mesh->num_triangles();
+  for (int t = 0; t < n; ++t) {
+    const Eigen::Vector3i tri = mesh->triangles.col(t);
+    bool degenerate = tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0];
+    if (!degenerate) {
+      const Eigen::Vector3d a = mesh->vertices.col(tri[0]), b = mesh->vertices.col(tri[1]),
+                            c = mesh->vertices.col(tri[2]);
+      const double longest =
+          std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+      degenerate = !((b - a).cross(c - a).norm() > 1e-12 * longest);
+    }
+    if (!degenerate) mesh->triangles.col(kept++) = tri;
+  }
+  mesh->triangles.conservativeResize(3, kept);
+  return n - kept;
+}
+
+TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
+                      MeshLoadReport* report) {
+  if (!(options.scale == 0 || (std::isfinite(options.scale) && options.scale > 0))) {
+    Fail(path,
+         "scale must be finite and > 0 (or 0 for none), got " + std::to_string(options.scale));
+  }
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) Fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  }
+  const std::string ext = Extension(path);
+  TriangleMesh mesh;
+  if (ext == "obj") {
+    mesh = ReadObj(path);
+  } else if (ext == "stl") {
+    const std::string data = ReadFile(path);
+    mesh = IsBinaryStl(data) ? ReadBinaryStl(data) : ReadWithAssimp(path, true);
+  } else if (ext == "ply") {
+    mesh = ReadWithAssimp(path, false);
+  } else {
+    Fail(path, "unsupported format '." + ext + "' (use .obj, .stl or .ply)");
+  }
+  if (!mesh.vertices.allFinite()) Fail(path, "NaN or infinite vertex coordinates");
+  if (mesh.num_triangles() == 0) Fail(path, "no triangles");
+  // Topology is judged on the file's triangles: dropping a zero-area triangle with three distinct
+  // indices would open an edge of an otherwise closed surface (it encloses no volume).
+  MeshLoadReport analysis;
+  if (report != nullptr) analysis = AnalyzeMesh(mesh);
+  const int dropped = DropDegenerateTriangles(&mesh);
+  if (mesh.num_triangles() == 0) {
+    Fail(path, "no triangles (all " + std::to_string(dropped) + " are degenerate)");
+  }
+  if (options.scale > 0) {
+    mesh.vertices *= options.scale;
+  } else {
+    const Eigen::AlignedBox3d box = MeshBounds(mesh);
+    const double diagonal = box.diagonal().norm();
+    const double extent = box.sizes().maxCoeff();
+    if (diagonal > kMaxDiagonal) {
+      Fail(path, "bounding box diagonal " + std::to_string(diagonal) + " m exceeds " +
+                     std::to_string(kMaxDiagonal) + " m: not metres? give a scale (--scale)");
+    }
+    if (extent < kMinExtent) {
+      Fail(path, "largest extent " + std::to_string(extent) + " m is under " +
+                     std::to_string(kMinExtent) + " m: not metres? give a scale (--scale)");
+    }
+  }
+  if (report != nullptr) {
+    *report = std::move(analysis);
+    report->degenerate_dropped = dropped;
+    if (dropped > 0) {
+      report->warnings.insert(report->warnings.begin(),
+                              std::to_string(dropped) + " degenerate triangles dropped");
+    }
+  }
+  return mesh;
+}
+
+Eigen::AlignedBox3d MeshBounds(const TriangleMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (int i = 0; i < mesh.num_vertices(); ++i) box.extend(mesh.vertices.col(i));
+  return box;
+}
+
+void AppendMesh(const TriangleMesh& b, TriangleMesh* a) {
+  const int nv = a->num_vertices(), nt = a->num_triangles();
+  a->vertices.conservativeResize(3, nv + b.num_vertices());
+  a->vertices.rightCols(b.num_vertices()) = b.vertices;
+  a->triangles.conservativeResize(3, nt + b.num_triangles());
+  a->triangles.rightCols(b.num_triangles()) = b.triangles.array() + nv;
+}
+
+TriangleMesh TransformMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& X_AB) {
+  TriangleMesh out = mesh;
+  out.vertices = (X_AB.linear() * mesh.vertices).colwise() + X_AB.translation();
+  return out;
+}
+
+MeshMassProperties ComputeMassProperties(const TriangleMesh& mesh, bool solid) {
+  MeshMassProperties mp;
+  // Integrals of 1, x, y, z, x^2, y^2, z^2, xy, yz, zx over the solid (Eberly, "Polyhedral
+  // Mass Properties", via the divergence theorem) — relative to a reference point near the mesh
+  // to limit round-off.
+  const Eigen::Vector3d ref =
+      mesh.num_vertices() > 0 ? Eigen::Vector3d(mesh.vertices.col(0)) : Eigen::Vector3d::Zero();
+  double intg[10] = {0};
+  Eigen::Vector3d area_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d area_second = Eigen::Matrix3d::Zero();
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    const Eigen::Vector3d p0 = mesh.vertices.col(mesh.triangles(0, t)) - ref;
+    const Eigen::Vector3d p1 = mesh.vertices.col(mesh.triangles(1, t)) - ref;
+    const Eigen::Vector3d p2 = mesh.vertices.col(mesh.triangles(2, t)) - ref;
+    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+    const double area = 0.5 * n.norm();
+    mp.area += area;
+    area_moment += area * (p0 + p1 + p2) / 3.0;
+    // Exact surface second moment of a triangle: A/12 (sum p_i p_i^T + (sum p_i)(sum p_i)^T).
+    const Eigen::Vector3d s = p0 + p1 + p2;
+    area_second +=
+        area / 12.0 *
+        (p0 * p0.transpose() + p1 * p1.transpose() + p2 * p2.transpose() + s * s.transpose());
+    Eigen::Vector3d f1, f2, f3, g0, g1, g2;
+    for (int k = 0; k < 3; ++k) {
+      const double w0 = p0[k], w1 = p1[k], w2 = p2[k];
+      const double t0 = w0 + w1, t1 = w0 * w0, t2 = t1 + w1 * t0;
+      f1[k] = t0 + w2;
+      f2[k] = t2 + w2 * f1[k];
+      f3[k] = w0 * t1 + w1 * t2 + w2 * f2[k];
+      g0[k] = f2[k] + w0 * (f1[k] + w0);
+      g1[k] = f2[k] + w1 * (f1[k] + w1);
+      g2[k] = f2[k] + w2 * (f1[k] + w2);
+    }
+    intg[0] += n.x() * f1.x();
+    intg[1] += n.x() * f2.x();
+    intg[2] += n.y() * f2.y();
+    intg[3] += n.z() * f2.z();
+    intg[4] += n.x() * f3.x();
+    intg[5] += n.y() * f3.y();
+    intg[6] += n.z() * f3.z();
+    intg[7] += n.x() * (p0.y() * g0.x() + p1.y() * g1.x() + p2.y() * g2.x());
+    intg[8] += n.y() * (p0.z() * g0.y() + p1.z() * g1.y() + p2.z() * g2.y());
+    intg[9] += n.z() * (p0.x() * g0.z() + p1.x() * g1.z() + p2.x() * g2.z());
+  }
+  const double mult[10] = {1. / 6,  1. / 24, 1. / 24,  1. / 24,  1. / 60,
+                           1. / 60, 1. / 60, 1. / 120, 1. / 120, 1. / 120};
+  for (int i = 0; i < 10; ++i) intg[i] *= mult[i];
+  mp.volume = intg[0];
+  if (mp.area > 0) mp.surface_centroid = ref + area_moment / mp.area;
+  if (mp.volume != 0) {
+    const Eigen::Vector3d c(intg[1] / mp.volume, intg[2] / mp.volume, intg[3] / mp.volume);
+    mp.volume_centroid = ref + c;
+    if (solid) {
+      Eigen::Matrix3d I;
+      I(0, 0) = intg[5] + intg[6] - mp.volume * (c.y() * c.y() + c.z() * c.z());
+      I(1, 1) = intg[4] + intg[6] - mp.volume * (c.z() * c.z() + c.x() * c.x());
+      I(2, 2) = intg[4] + intg[5] - mp.volume * (c.x() * c.x() + c.y() * c.y());
+      I(0, 1) = I(1, 0) = -(intg[7] - mp.volume * c.x() * c.y());
+      I(1, 2) = I(2, 1) = -(intg[8] - mp.volume * c.y() * c.z());
+      I(0, 2) = I(2, 0) = -(intg[9] - mp.volume * c.z() * c.x());
+      mp.inertia = I;
+    }
+  }
+  if (!solid && mp.area > 0) {
+    // Surface "inertia" about the surface centroid: tr(S) 1 - S with S the second moment.
+    const Eigen::Vector3d c = area_moment / mp.area;
+    const Eigen::Matrix3d S = area_second - mp.area * c * c.transpose();
+    mp.inertia = S.trace() * Eigen::Matrix3d::Identity() - S;
+  }
+  return mp;
+}
+
+}  // namespace trigrasp::meshes

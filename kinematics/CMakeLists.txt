@@ -2,6 +2,7 @@
 set(TRIGRASP_KINEMATICS_SOURCES
   hand_model.cc
   forward_kinematics.cc
+  inverse_kinematics.cc
   internal/convex_hull.cc
   internal/mesh_io.cc
 )

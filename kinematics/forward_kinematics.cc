@@ -23,7 +23,7 @@ void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* d
     throw std::invalid_argument("ForwardKinematics: q has size " + std::to_string(q.size()) +
                                 ", expected " + std::to_string(nd));
   }
-  if (static_cast<int>(data->X_HL.size()) != model.num_links() ||
+  if (data->num_dofs != nd || static_cast<int>(data->X_HL.size()) != model.num_links() ||
       static_cast<int>(data->joint_values.size()) != model.num_joints()) {
     throw std::invalid_argument("ForwardKinematics: data was sized for another hand");
   }
@@ -83,7 +83,8 @@ void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* d
 }  // namespace
 
 HandData::HandData(const HandModel& model)
-    : q(DofVector::Zero(model.num_dofs())),
+    : num_dofs(model.num_dofs()),
+      q(DofVector::Zero(model.num_dofs())),
       joint_values(model.num_joints(), 0.0),
       X_HL(model.num_links(), Eigen::Isometry3d::Identity()),
       axis_H(model.num_joints(), Eigen::Vector3d::UnitZ()),
@@ -94,12 +95,8 @@ HandData::HandData(const HandModel& model)
   }
 }
 
-void ForwardKinematics(const HandModel& model, const Eigen::VectorXd& q, HandData* data,
-                       FkLevel level) {
-  ForwardKinematicsImpl(model, q, data, level);
-}
-
-void ForwardKinematics(const HandModel& model, const DofVector& q, HandData* data, FkLevel level) {
+void ForwardKinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       HandData* data, FkLevel level) {
   ForwardKinematicsImpl(model, q, data, level);
 }
 

@@ -19,14 +19,13 @@ enum class FkLevel {
 /// Forward kinematics in the hand frame H (the URDF root link frame): link poses, pads, and
 /// (for kPadJacobians) d p_HP / dq and d nhat_HP / dq of every pad. No allocation.
 /// Complexity O(num_links + kNumPads * depth).
-/// @param[in] q independent variables, size num_dofs (need not be within limits).
+/// @param[in] q independent variables, size num_dofs (need not be within limits). Any contiguous
+///   vector binds without a copy (Eigen::VectorXd, DofVector, a segment of a larger vector).
 /// @param[out] data sized for `model`.
-/// @throws std::invalid_argument if q.size() != model.num_dofs().
-void ForwardKinematics(const HandModel& model, const Eigen::VectorXd& q, HandData* data,
-                       FkLevel level = FkLevel::kPadJacobians);
-/// Same, for a fixed-capacity vector (hot loops).
-void ForwardKinematics(const HandModel& model, const DofVector& q, HandData* data,
-                       FkLevel level = FkLevel::kPadJacobians);
+/// @throws std::invalid_argument if q.size() != model.num_dofs() or data was sized for another
+///   hand.
+void ForwardKinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       HandData* data, FkLevel level = FkLevel::kPadJacobians);
 
 /// Wrist-pose twist parametrisation used by every wrist Jacobian of this library:
 /// xi = [dt; dphi] in R^6, both in the object frame O, acting as

@@ -24,6 +24,7 @@ struct HandData {
   /// Sizes every buffer for `model` (num_links poses, num_joints values, num_dofs Jacobians).
   explicit HandData(const HandModel& model);
 
+  int num_dofs = 0;                     ///< num_dofs of the model this data was sized for.
   DofVector q;                          ///< Independent variables of the last FK call.
   std::vector<double> joint_values;     ///< Every movable joint's value (num_joints).
   std::vector<Eigen::Isometry3d> X_HL;  ///< Pose of each link frame in the hand frame H.

@@ -3,6 +3,7 @@
 /// Contact value types and the options of the grasp-quality evaluation (contract §2).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <string_view>

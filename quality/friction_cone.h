@@ -3,6 +3,7 @@
 /// The Coulomb friction cone as a value type, its contract tangent basis and linearisation.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace trigrasp::quality {
 

@@ -4,6 +4,7 @@ namespace trigrasp::cli {
 
 // Commands are added here as their <name>_command.cc lands.
 void RegisterCommands(CLI::App& app, ExitCode* code) {
+  AddQualityCommand(app, code);
   (void)app;
   (void)code;
 }

@@ -1,0 +1,96 @@
+#include "cli/plan_json.h"
+
+#include <Eigen/Geometry>
+#include <type_traits>
+#include <variant>
+
+#include "cli/common.h"
+#include "cli/quality_json.h"
+#include "taxonomy/grasp_type.h"
+
+namespace trigrasp::cli {
+namespace {
+
+nlohmann::json Vec(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({JsonNumber(v.x()), JsonNumber(v.y()), JsonNumber(v.z())});
+}
+
+}  // namespace
+
+nlohmann::json PoseToJson(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  return {{"position", Vec(X.translation())},
+          {"quaternion", nlohmann::json::array({q.w(), q.x(), q.y(), q.z()})}};
+}
+
+nlohmann::json PlanPrimitiveToJson(const meshes::Primitive& primitive, double fit_score) {
+  nlohmann::json dims = std::visit(
+      [](const auto& s) -> nlohmann::json {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, meshes::Box>) {
+          return {{"size", Vec(s.size)}};
+        } else if constexpr (std::is_same_v<T, meshes::Sphere>) {
+          return {{"radius", s.radius}};
+        } else if constexpr (std::is_same_v<T, meshes::Cylinder>) {
+          return {{"radius", s.radius}, {"height", s.height}};
+        } else {
+          return {{"bottom_radius", s.bottom_radius},
+                  {"top_radius", s.top_radius},
+                  {"height", s.height}};
+        }
+      },
+      primitive.shape);
+  return {{"primitive", meshes::PrimitiveName(primitive.shape)},
+          {"dimensions", dims},
+          {"pose", PoseToJson(primitive.X_OP)},
+          {"fit_score", JsonNumber(fit_score)}};
+}
+
+nlohmann::json PlannedGraspToJson(const taxonomy::PlannedGrasp& grasp,
+                                  const kinematics::HandModel& hand) {
+  nlohmann::json preform = nlohmann::json::object();
+  for (const auto& [name, value] : grasp.preform) preform[name] = JsonNumber(value);
+  nlohmann::json joints = nlohmann::json::object();
+  const Eigen::VectorXd values = hand.JointValues(grasp.q);
+  for (int j = 0; j < hand.num_joints(); ++j) joints[hand.joint_names()[j]] = values[j];
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const taxonomy::GraspContact& c : grasp.contacts) {
+    contacts.push_back({{"finger", c.finger},
+                        {"link", c.link},
+                        {"point", Vec(c.p_OC)},
+                        {"normal", Vec(c.nhat_OC)}});
+  }
+  return {{"type", std::string(taxonomy::GraspTypeName(grasp.type))},
+          {"preform", preform},
+          {"wrist_pose", PoseToJson(grasp.X_OH)},
+          {"joints", joints},
+          {"contacts", contacts},
+          {"quality", QualityToJson(grasp.quality)},
+          {"max_penetration_m", JsonNumber(grasp.max_penetration_m)},
+          {"max_reach_error_m", JsonNumber(grasp.max_reach_error_m)}};
+}
+
+nlohmann::json PlanResultToJson(const taxonomy::PlanResult& result,
+                                const meshes::ObjectModel& object,
+                                const kinematics::HandModel& hand, const PlanJsonContext& context) {
+  nlohmann::json j;
+  j["status"] = std::string(taxonomy::PlanStatusName(result.status));
+  j["message"] = result.message;
+  j["object"] = {{"source", object.source()},
+                 {"center", Vec(object.center())},
+                 {"torque_scale", JsonNumber(object.torque_scale())},
+                 {"primitive", PlanPrimitiveToJson(context.primitive, context.fit_score)}};
+  j["hand"] = context.hand_name.empty() ? hand.name() : context.hand_name;
+  j["planner"] = context.planner;
+  j["settings"] = context.settings.is_null() ? nlohmann::json::object() : context.settings;
+  j["grasp"] = result.grasp ? PlannedGraspToJson(*result.grasp, hand) : nlohmann::json(nullptr);
+  j["stats"] = {{"time_ms", JsonNumber(result.stats.time_ms)},
+                {"quality_evaluations", result.stats.quality_evaluations},
+                {"solver_iterations", result.stats.solver_iterations},
+                {"seeds_tried", result.stats.seeds_tried}};
+  return j;
+}
+
+}  // namespace trigrasp::cli

@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// The planned-grasp value types shared by both planners (random re-sampling here, the optimiser
+/// in opt/) and the JSON writer, and the acceptance check both planners use.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "quality/contact.h"
+#include "quality/grasp_quality.h"
+#include "taxonomy/grasp_type.h"
+
+namespace trigrasp::taxonomy {
+
+/// One contact of a planned grasp (object frame O).
+struct GraspContact {
+  kinematics::PadId pad = kinematics::PadId::kF1Tip;  ///< Pad that touches.
+  std::string finger;  ///< "F1", "F2", "F3" or "palm" (kinematics::PadFinger).
+  std::string link;    ///< URDF link carrying the pad.
+  Eigen::Vector3d p_OC = Eigen::Vector3d::Zero();      ///< Contact point on the surface [m].
+  Eigen::Vector3d nhat_OC = Eigen::Vector3d::UnitZ();  ///< Unit normal INTO the object.
+};
+
+/// A planned grasp: type, preform, hand pose, contacts and their quality.
+struct PlannedGrasp {
+  GraspType type = GraspType::kSpherical;
+  /// Preform parameters by name (variant values first, then theta), e.g. {"depth", 0.03}.
+  std::vector<std::pair<std::string, double>> preform;
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();  ///< Hand root-link frame in O.
+  Eigen::VectorXd q;  ///< Independent joint variables (HandModel::num_dofs).
+  std::vector<GraspContact> contacts;
+  /// Quality of `contacts` (quality::EvaluateGraspQuality with the object's center and
+  /// torque_scale): what `trigrasp quality` returns for them.
+  quality::GraspQuality quality;
+  double max_penetration_m = 0;  ///< Deepest penetration of any hand link into the object (>= 0).
+  double max_reach_error_m = 0;  ///< Largest pad-to-contact distance.
+};
+
+/// Outcome of a plan (contract §7 `status`).
+enum class PlanStatus {
+  kSuccess,         ///< an accepted grasp was found.
+  kNoForceClosure,  ///< no force-closure contact set was found.
+  kUnreachable,     ///< force-closure contacts were found, but the hand could not realise them.
+  kTimeLimit,       ///< the time limit ended the search before any grasp was accepted.
+};
+
+/// "success", "no_force_closure", "unreachable", "time_limit".
+std::string_view PlanStatusName(PlanStatus status);
+
+/// Counters of one plan (contract §7 `stats`).
+struct PlanStats {
+  double time_ms = 0;            ///< Wall time of the plan.
+  long quality_evaluations = 0;  ///< Force-closure / J evaluations (ray-shooting calls).
+  long solver_iterations = 0;    ///< IK / optimiser iterations.
+  int seeds_tried = 0;           ///< Fresh starts (random samples or optimiser seeds).
+};
+
+/// Result of a planner.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoForceClosure;
+  std::optional<PlannedGrasp> grasp;  ///< Set when status == kSuccess.
+  PlanStats stats;
+  std::string message;  ///< Why, in one line (always set; on success a short summary).
+};
+
+/// Tolerances of the acceptance check (issue 6; shared by both planners).
+struct AcceptanceOptions {
+  double max_reach_error_m = 1e-3;       ///< every pad within this of its contact.
+  double max_surface_distance_m = 5e-4;  ///< every contact within this of the object surface.
+  double max_penetration_m = 1e-3;       ///< no link deeper than this inside the object.
+  /// With a table: no link hull vertex lower than z_table - max_table_penetration_m.
+  double max_table_penetration_m = 1e-3;
+  double joint_limit_tolerance = 1e-9;  ///< q within [q_lower - tol, q_upper + tol].
+  bool table = false;                   ///< the object rests on the plane z = z_table.
+  double z_table = 0;                   ///< table height (object frame) when `table`.
+  /// Checks every field; on failure writes the field name into *error.
+  bool IsValid(std::string* error) const;
+};
+
+/// Verdict of the acceptance check, with the measured values.
+struct AcceptanceReport {
+  bool accepted = false;
+  bool force_closure = false;  ///< quality.J > 0.
+  bool reach_ok = false;
+  bool surface_ok = false;
+  bool penetration_ok = false;
+  bool table_ok = false;
+  bool limits_ok = false;
+  double max_reach_error_m = 0;
+  double max_surface_distance_m = 0;
+  double max_penetration_m = 0;      ///< max(0, -min signed distance of any link to the object).
+  double min_table_clearance_m = 0;  ///< lowest hull vertex above the table (with a table).
+  std::string reason;  ///< "" when accepted, else the first failed check with its value.
+};
+
+/// @brief The acceptance check of both planners: force closure (grasp.quality.J > 0), every pad
+/// within max_reach_error_m of its contact (FK at grasp.q, grasp.X_OH), every contact within
+/// max_surface_distance_m of the surface (|signed distance|), no link penetrating the object by
+/// more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), with a table
+/// nothing below it, and q within the joint limits. Does not modify the grasp.
+/// @param[in,out] scratch HandData for `hand` (FK of the grasp on return).
+/// @throws std::invalid_argument if q has the wrong size or an option is bad.
+AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
+                                 const kinematics::HandModel& hand, const PlannedGrasp& grasp,
+                                 const AcceptanceOptions& options, kinematics::HandData* scratch);
+
+/// Copies the measured reach error and penetration of `report` into `grasp`.
+void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp);
+
+/// Contacts of a grasp as quality contacts (same order).
+std::vector<quality::Contact> QualityContacts(const PlannedGrasp& grasp);
+
+/// The reported quality: quality::EvaluateGraspQuality of the grasp's contacts with the object's
+/// center and torque_scale, so it equals `trigrasp quality` on the same contacts and settings.
+quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+                                      const quality::QualityOptions& options);
+
+}  // namespace trigrasp::taxonomy

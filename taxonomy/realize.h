@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// From preform contacts to a hand configuration (paper: "inverse kinematics of arm and fingers
+/// are solved"): the wrist-pose seed, inverse kinematics, and the PlannedGrasp it gives. Shared by
+/// the random planner and the optimiser (as its seed).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+#include "kinematics/inverse_kinematics.h"
+#include "taxonomy/grasp.h"
+#include "taxonomy/preform.h"
+
+namespace trigrasp::taxonomy {
+
+/// Initial hand configuration for inverse kinematics.
+struct IkSeed {
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();  ///< Wrist pose seed (object frame).
+  Eigen::VectorXd q;                                       ///< NominalJoints(hand, type).
+};
+
+/// @brief The IK seed of a preform evaluation: q = NominalJoints(hand, type); X_OH the proper
+/// rotation and translation that best map the nominal pads (FK at q) onto the contacts and the
+/// palm pad onto PreformRays::p_O_palm (Preform::SeedWristPose).
+/// @param[in,out] scratch HandData for `hand`.
+IkSeed MakeIkSeed(const kinematics::HandModel& hand, const Preform& preform,
+                  const PreformContacts& contacts, kinematics::HandData* scratch);
+
+/// Options of RealizeGrasp.
+struct RealizeOptions {
+  kinematics::IkOptions ik;  ///< SolveIk options.
+  /// Ask IK to align each pad's normal with its contact normal too (harder to reach, but the
+  /// pads then push along the normals).
+  bool match_normals = false;
+};
+
+/// @brief Solves IK from MakeIkSeed for the preform's pads on the contacts and returns the grasp
+/// (type, preform description, X_OH, q, contacts with finger and link names). Quality and the
+/// acceptance measures are left for the caller.
+/// @param[out] ik the IK result (iterations, residual).
+PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const Preform& preform,
+                          const PreformVector& theta, const PreformContacts& contacts,
+                          const RealizeOptions& options, kinematics::HandData* scratch,
+                          kinematics::IkResult* ik);
+
+}  // namespace trigrasp::taxonomy

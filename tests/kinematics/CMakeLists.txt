@@ -3,3 +3,9 @@ trigrasp_test(kinematics_forward_kinematics_test SOURCES forward_kinematics_test
   DEPS trigrasp::kinematics)
 trigrasp_test(kinematics_inverse_kinematics_test SOURCES inverse_kinematics_test.cc
   DEPS trigrasp::kinematics)
+# `trigrasp fk` end to end: needs the trigrasp executable.
+if(TARGET trigrasp)
+  trigrasp_test(kinematics_fk_command_test SOURCES fk_command_test.cc
+    DEPS trigrasp::kinematics nlohmann_json::nlohmann_json)
+  add_dependencies(kinematics_fk_command_test trigrasp)
+endif()

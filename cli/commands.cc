@@ -5,8 +5,10 @@ namespace trigrasp::cli {
 // Commands are added here as their <name>_command.cc lands.
 void RegisterCommands(CLI::App& app, ExitCode* code) {
   AddQualityCommand(app, code);
+  AddFkCommand(app, code);
   (void)app;
   (void)code;
+  AddViewCommand(app, code);
 }
 
 }  // namespace trigrasp::cli

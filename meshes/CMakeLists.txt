@@ -8,6 +8,8 @@ trigrasp_library(meshes
     signed_distance.cc
     object_model.cc
     procedural.cc
+    collision.cc
+    primitive_fit.cc
     internal/geometry.cc
     internal/normals.cc
     internal/revolution.cc

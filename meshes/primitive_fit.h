@@ -18,9 +18,8 @@ class ObjectModel;
 /// - volume_ratio = V_H / V_P in (0, 1]: 1 when P is exactly the hull.
 /// - rms_distance: RMS over area-uniform samples of P's surface of the distance to the surface of
 ///   H (metres): how far a finger starting on the virtual primitive travels to the object.
-/// - fit_score = volume_ratio * max(0, 1 - rms_distance / l_P), with l_P = 3 V_P / A_P (A_P the
-///   surface area; l_P is the radius for a sphere, half the edge for a cube). 1 is a perfect fit;
-///   the score is dimensionless, invariant to scale and pose.
+/// - fit_score = volume_ratio * exp(-rms_distance / rho_P), rho_P = Circumradius(P): in (0, 1],
+///   1 for a perfect fit; dimensionless, invariant to scale and pose.
 struct FitCandidate {
   Primitive primitive;   ///< enclosing primitive in the object frame (axis = local z).
   double fit_score = 0;  ///< see above, in [0, 1].
@@ -42,6 +41,9 @@ struct FitOptions {
   /// is within this margin of the best score, so a cylinder is not reported as a cone with equal
   /// radii, nor a ball as a cube-like box.
   double parsimony_margin = 0.03;
+  /// A frustum is only chosen when it tapers: (bottom_radius - top_radius) / bottom_radius >= this
+  /// (a can with rims fits a frustum marginally better than a cylinder but is a cylinder).
+  double min_cone_taper = 0.2;
   /// Surface samples per candidate for rms_distance.
   int surface_samples = 1500;
 };

@@ -1,0 +1,499 @@
+#include "meshes/primitive_fit.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "meshes/internal/geometry.h"
+#include "meshes/object_model.h"
+#include "meshes/signed_distance.h"
+
+namespace trigrasp::meshes {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+// Local rotation searches: accept a move only for a relative volume gain of 1e-6 and make at
+// most kMaxRounds moves per step size (nearly round shapes would otherwise drift on noise).
+constexpr double kMinGain = 1e-6;
+constexpr int kMaxRounds = 12;
+
+// Points used for fitting: the convex hull vertices (every enclosing convex primitive encloses
+// the hull iff it encloses these).
+struct FitInput {
+  TriangleMesh hull;
+  std::vector<Eigen::Vector3d> points;
+  double hull_volume = 0;
+  Eigen::Matrix3d pca = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector3d> directions;  // candidate axes (unit)
+};
+
+void AddDirection(std::vector<Eigen::Vector3d>* dirs, Eigen::Vector3d d, double min_angle) {
+  d.normalize();
+  for (const auto& e : *dirs) {
+    if (std::abs(e.dot(d)) > std::cos(min_angle)) return;
+  }
+  dirs->push_back(d);
+}
+
+FitInput PrepareInput(const TriangleMesh& mesh) {
+  ValidateMesh(mesh, "FitPrimitive");
+  // Referenced vertices only.
+  std::vector<char> used(mesh.num_vertices(), 0);
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
+  Eigen::Matrix3Xd pts(3, std::count(used.begin(), used.end(), 1));
+  for (int i = 0, j = 0; i < mesh.num_vertices(); ++i)
+    if (used[i]) pts.col(j++) = mesh.vertices.col(i);
+  FitInput in;
+  in.hull = internal::ConvexHull(pts, "FitPrimitive");
+  const MeshMassProperties mp = ComputeMassProperties(in.hull, true);
+  in.hull_volume = mp.volume;
+  if (!(in.hull_volume > 0)) throw std::invalid_argument("FitPrimitive: the mesh has no volume");
+  for (int i = 0; i < in.hull.num_vertices(); ++i) in.points.push_back(in.hull.vertices.col(i));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia);
+  in.pca = eig.eigenvectors();
+  // Candidate axes: coordinate axes, principal axes, then the normals of the largest hull faces
+  // (faces merged within 3 degrees, ranked by total area).
+  for (int k = 0; k < 3; ++k) AddDirection(&in.directions, Eigen::Vector3d::Unit(k), 0.5 * kDeg);
+  for (int k = 0; k < 3; ++k) AddDirection(&in.directions, in.pca.col(k), 0.5 * kDeg);
+  struct Bucket {
+    Eigen::Vector3d n;
+    double area;
+  };
+  std::vector<Bucket> buckets;
+  std::vector<std::pair<double, int>> faces;
+  for (int t = 0; t < in.hull.num_triangles(); ++t) {
+    const Eigen::Vector3d a = in.hull.vertices.col(in.hull.triangles(0, t));
+    const Eigen::Vector3d b = in.hull.vertices.col(in.hull.triangles(1, t));
+    const Eigen::Vector3d c = in.hull.vertices.col(in.hull.triangles(2, t));
+    faces.emplace_back((b - a).cross(c - a).norm(), t);
+  }
+  std::sort(faces.rbegin(), faces.rend());
+  const double cos3 = std::cos(3 * kDeg);
+  for (const auto& [area2, t] : faces) {
+    const Eigen::Vector3d a = in.hull.vertices.col(in.hull.triangles(0, t));
+    const Eigen::Vector3d b = in.hull.vertices.col(in.hull.triangles(1, t));
+    const Eigen::Vector3d c = in.hull.vertices.col(in.hull.triangles(2, t));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    bool merged = false;
+    for (auto& bk : buckets) {
+      if (std::abs(bk.n.dot(n)) > cos3) {
+        bk.area += area2;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged && buckets.size() < 400) buckets.push_back({n, area2});
+  }
+  std::sort(buckets.begin(), buckets.end(),
+            [](const Bucket& x, const Bucket& y) { return x.area > y.area; });
+  for (size_t i = 0; i < buckets.size() && in.directions.size() < 40; ++i) {
+    AddDirection(&in.directions, buckets[i].n, 2 * kDeg);
+  }
+  return in;
+}
+
+// ---- Box ----
+
+struct BoxFit {
+  Eigen::Matrix3d R;  // columns: box axes
+  Eigen::Vector3d lo, hi;
+  double volume = std::numeric_limits<double>::infinity();
+};
+
+BoxFit BoxOnAxes(const std::vector<Eigen::Vector3d>& pts, const Eigen::Matrix3d& R) {
+  BoxFit f;
+  f.R = R;
+  f.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  f.hi = -f.lo;
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = R.transpose() * p;
+    f.lo = f.lo.cwiseMin(q);
+    f.hi = f.hi.cwiseMax(q);
+  }
+  f.volume = (f.hi - f.lo).prod();
+  return f;
+}
+
+// Box with one axis along n and the minimum-area rectangle of the projection.
+BoxFit BoxAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& n) {
+  const Eigen::Matrix3d F = internal::FrameFromAxis(n);
+  std::vector<Eigen::Vector2d> p2;
+  p2.reserve(pts.size());
+  for (const auto& p : pts) p2.emplace_back(p.dot(F.col(0)), p.dot(F.col(1)));
+  const auto rect = internal::MinAreaRectangle(internal::ConvexHull2d(p2));
+  Eigen::Matrix3d R;
+  R.col(0) = rect.axis.x() * F.col(0) + rect.axis.y() * F.col(1);
+  R.col(1) = F.col(2).cross(R.col(0));
+  R.col(2) = F.col(2);
+  return BoxOnAxes(pts, R);
+}
+
+Eigen::Matrix3d Rotation(const Eigen::Vector3d& axis, double angle) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+BoxFit FitBox(const FitInput& in) {
+  BoxFit best;
+  for (const auto& d : in.directions) {
+    BoxFit f = BoxAlong(in.points, d);
+    if (f.volume < best.volume) best = f;
+  }
+  // Local search: small rotations about the box axes.
+  for (double step = 4 * kDeg; step > 0.05 * kDeg; step *= 0.5) {
+    bool improved = true;
+    for (int round = 0; improved && round < kMaxRounds; ++round) {
+      improved = false;
+      for (int k = 0; k < 3; ++k) {
+        for (double s : {-1.0, 1.0}) {
+          BoxFit f = BoxOnAxes(in.points, Rotation(best.R.col(k), s * step) * best.R);
+          if (f.volume < best.volume * (1 - kMinGain)) {
+            best = f;
+            improved = true;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+// Signed permutation of the columns of R closest to the identity (z first), right-handed.
+Eigen::Matrix3d AlignToObjectFrame(const Eigen::Matrix3d& R, Eigen::Vector3d* sizes) {
+  Eigen::Matrix3d out;
+  Eigen::Vector3d s;
+  bool taken[3] = {false, false, false};
+  for (int target : {2, 0, 1}) {
+    int best = -1;
+    double best_dot = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (taken[k]) continue;
+      const double d = std::abs(R(target, k));
+      if (d > best_dot) {
+        best_dot = d;
+        best = k;
+      }
+    }
+    taken[best] = true;
+    out.col(target) = R.col(best) * (R(target, best) < 0 ? -1.0 : 1.0);
+    s[target] = (*sizes)[best];
+  }
+  if (out.determinant() < 0) out.col(1) *= -1;
+  *sizes = s;
+  return out;
+}
+
+Primitive BoxPrimitive(const BoxFit& f) {
+  Eigen::Vector3d sizes = f.hi - f.lo;
+  const Eigen::Vector3d centre = f.R * (0.5 * (f.lo + f.hi));
+  Primitive p;
+  p.X_OP.linear() = AlignToObjectFrame(f.R, &sizes);
+  p.X_OP.translation() = centre;
+  p.shape = Box{sizes};
+  return p;
+}
+
+// ---- Cylinder ----
+
+struct CylFit {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0, height = 0;
+  double volume = std::numeric_limits<double>::infinity();
+};
+
+CylFit CylinderAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis) {
+  const Eigen::Matrix3d F = internal::FrameFromAxis(axis);
+  std::vector<Eigen::Vector2d> p2;
+  p2.reserve(pts.size());
+  double zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
+  for (const auto& p : pts) {
+    p2.emplace_back(p.dot(F.col(0)), p.dot(F.col(1)));
+    const double z = p.dot(F.col(2));
+    zlo = std::min(zlo, z);
+    zhi = std::max(zhi, z);
+  }
+  const auto [c2, r] = internal::MinEnclosingCircle(p2);
+  CylFit f;
+  f.axis = F.col(2);
+  f.radius = r;
+  f.height = zhi - zlo;
+  f.centre = c2.x() * F.col(0) + c2.y() * F.col(1) + 0.5 * (zlo + zhi) * F.col(2);
+  f.volume = M_PI * r * r * f.height;
+  return f;
+}
+
+CylFit FitCylinder(const FitInput& in, const Eigen::Matrix3d& box_axes) {
+  CylFit best;
+  std::vector<Eigen::Vector3d> dirs = in.directions;
+  for (int k = 0; k < 3; ++k) AddDirection(&dirs, box_axes.col(k), 0.5 * kDeg);
+  for (const auto& d : dirs) {
+    CylFit f = CylinderAlong(in.points, d);
+    if (f.volume < best.volume) best = f;
+  }
+  for (double step = 4 * kDeg; step > 0.05 * kDeg; step *= 0.5) {
+    bool improved = true;
+    for (int round = 0; improved && round < kMaxRounds; ++round) {
+      improved = false;
+      const Eigen::Matrix3d F = internal::FrameFromAxis(best.axis);
+      for (int k = 0; k < 2; ++k) {
+        for (double s : {-1.0, 1.0}) {
+          CylFit f = CylinderAlong(in.points, Rotation(F.col(k), s * step) * best.axis);
+          if (f.volume < best.volume * (1 - kMinGain)) {
+            best = f;
+            improved = true;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+// Axis pointing "up": positive z component (ties: x, then y).
+Eigen::Vector3d Upward(Eigen::Vector3d a) {
+  for (int k : {2, 0, 1}) {
+    if (std::abs(a[k]) > 1e-9) return a[k] < 0 ? Eigen::Vector3d(-a) : a;
+  }
+  return a;
+}
+
+Primitive CylinderPrimitive(const CylFit& f) {
+  Primitive p;
+  p.X_OP.linear() = internal::FrameFromAxis(Upward(f.axis));
+  p.X_OP.translation() = f.centre;
+  p.shape = Cylinder{f.radius, f.height};
+  return p;
+}
+
+// ---- Cone / frustum ----
+
+struct ConeFit {
+  Primitive primitive;
+  double volume = std::numeric_limits<double>::infinity();
+};
+
+// Minimum-volume frustum on the axis line through the projection's enclosing-circle centre:
+// r(z) = alpha(beta) + beta z with alpha(beta) = max_i (r_i - beta z_i); the volume is convex in
+// beta (convex increasing function of the two end radii, each convex in beta), so golden-section
+// search finds the exact optimum.
+ConeFit ConeAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis) {
+  const CylFit cyl = CylinderAlong(pts, axis);
+  const Eigen::Vector3d a = cyl.axis;
+  std::vector<Eigen::Vector2d> zr;  // (z, r) about the axis line through cyl.centre
+  zr.reserve(pts.size());
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = p - cyl.centre;
+    const double z = q.dot(a);
+    zr.emplace_back(z, (q - z * a).norm());
+  }
+  const double z0 = -0.5 * cyl.height, z1 = 0.5 * cyl.height;
+  auto alpha = [&](double beta) {
+    double al = -std::numeric_limits<double>::infinity();
+    for (const auto& v : zr) al = std::max(al, v.y() - beta * v.x());
+    return al;
+  };
+  auto volume = [&](double beta) {
+    const double al = alpha(beta);
+    const double r0 = std::max(0.0, al + beta * z0), r1 = std::max(0.0, al + beta * z1);
+    return M_PI * (z1 - z0) * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0;
+  };
+  const double bmax = 4.0 * cyl.radius / std::max(cyl.height, 1e-12);
+  double lo = -bmax, hi = bmax;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = volume(x1), f2 = volume(x2);
+  for (int it = 0; it < 80; ++it) {
+    if (f1 < f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - g * (hi - lo);
+      f1 = volume(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + g * (hi - lo);
+      f2 = volume(x2);
+    }
+  }
+  const double beta = 0.5 * (lo + hi);
+  const double al = alpha(beta);
+  double rb = std::max(0.0, al + beta * z0), rt = std::max(0.0, al + beta * z1);
+  Eigen::Vector3d up = a;
+  if (rt > rb) {  // convention: bottom_radius >= top_radius
+    std::swap(rb, rt);
+    up = -a;
+  }
+  ConeFit f;
+  f.primitive.X_OP.linear() = internal::FrameFromAxis(up);
+  f.primitive.X_OP.translation() = cyl.centre;
+  f.primitive.shape = Cone{rb, rt, cyl.height};
+  f.volume = Volume(f.primitive.shape);
+  return f;
+}
+
+ConeFit FitCone(const FitInput& in, const CylFit& cyl, const Eigen::Matrix3d& box_axes) {
+  std::vector<Eigen::Vector3d> dirs;
+  AddDirection(&dirs, cyl.axis, 0.5 * kDeg);
+  for (int k = 0; k < 3; ++k) AddDirection(&dirs, in.pca.col(k), 0.5 * kDeg);
+  for (int k = 0; k < 3; ++k) AddDirection(&dirs, box_axes.col(k), 0.5 * kDeg);
+  for (int k = 0; k < 3; ++k) AddDirection(&dirs, Eigen::Vector3d::Unit(k), 0.5 * kDeg);
+  ConeFit best;
+  for (const auto& d : dirs) {
+    ConeFit f = ConeAlong(in.points, d);
+    if (f.volume < best.volume) best = f;
+  }
+  return best;
+}
+
+// ---- Scoring ----
+
+// Area-uniform samples on the primitive's surface (deterministic), from a fine tessellation.
+std::vector<Eigen::Vector3d> SampleSurface(const Primitive& p, int n) {
+  const TriangleMesh m = Tessellate(p, 48);
+  std::vector<double> cdf(m.num_triangles());
+  double total = 0;
+  for (int t = 0; t < m.num_triangles(); ++t) {
+    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, t));
+    total += 0.5 * (Eigen::Vector3d(m.vertices.col(m.triangles(1, t))) - a)
+                       .cross(Eigen::Vector3d(m.vertices.col(m.triangles(2, t))) - a)
+                       .norm();
+    cdf[t] = total;
+  }
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const double x = (i + u01(rng)) / n * total;  // stratified over the area
+    const int t = static_cast<int>(std::lower_bound(cdf.begin(), cdf.end(), x) - cdf.begin());
+    const int tt = std::min(t, m.num_triangles() - 1);
+    double s = u01(rng), r = u01(rng);
+    if (s + r > 1) {
+      s = 1 - s;
+      r = 1 - r;
+    }
+    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, tt));
+    const Eigen::Vector3d b = m.vertices.col(m.triangles(1, tt));
+    const Eigen::Vector3d c = m.vertices.col(m.triangles(2, tt));
+    out.push_back(a + s * (b - a) + r * (c - a));
+  }
+  return out;
+}
+
+FitCandidate Score(const FitInput& in, const MeshDistanceField& hull_field, const Primitive& p,
+                   const FitOptions& options) {
+  FitCandidate c;
+  c.primitive = p;
+  const double vp = Volume(p.shape);
+  c.volume_ratio = std::min(1.0, in.hull_volume / vp);
+  double sum = 0;
+  const auto samples = SampleSurface(p, std::max(16, options.surface_samples));
+  for (const auto& s : samples) {
+    const double d = hull_field.UnsignedDistance(s);
+    sum += d * d;
+  }
+  c.rms_distance = std::sqrt(sum / samples.size());
+  c.fit_score = c.volume_ratio * std::exp(-c.rms_distance / Circumradius(p.shape));
+  return c;
+}
+
+int ClassRank(const Shape& s) {
+  // Simplest first: sphere, cylinder, box, cone.
+  if (std::holds_alternative<Sphere>(s)) return 0;
+  if (std::holds_alternative<Cylinder>(s)) return 1;
+  if (std::holds_alternative<Box>(s)) return 2;
+  return 3;
+}
+
+void Choose(FitResult* r, const FitOptions& options) {
+  double top = -1;
+  for (const auto& c : r->candidates) top = std::max(top, c.fit_score);
+  int chosen = -1;
+  for (size_t i = 0; i < r->candidates.size(); ++i) {
+    const auto& c = r->candidates[i];
+    if (c.fit_score < top - options.parsimony_margin) continue;
+    if (const auto* k = std::get_if<Cone>(&c.primitive.shape)) {
+      const double taper = (k->bottom_radius - k->top_radius) / k->bottom_radius;
+      if (taper < options.min_cone_taper) continue;
+    }
+    if (chosen < 0 ||
+        ClassRank(c.primitive.shape) < ClassRank(r->candidates[chosen].primitive.shape)) {
+      chosen = static_cast<int>(i);
+    }
+  }
+  r->best_index = chosen;
+  r->best = r->candidates[chosen].primitive;
+  r->fit_score = r->candidates[chosen].fit_score;
+}
+
+void CheckOptions(const FitOptions& options) {
+  if (!(options.min_cone_taper >= 0 && options.min_cone_taper <= 1)) {
+    throw std::invalid_argument("FitOptions.min_cone_taper must be in [0, 1]");
+  }
+  if (!(options.parsimony_margin >= 0 && options.parsimony_margin < 1)) {
+    throw std::invalid_argument("FitOptions.parsimony_margin must be in [0, 1)");
+  }
+  if (options.surface_samples < 16) {
+    throw std::invalid_argument("FitOptions.surface_samples must be >= 16");
+  }
+}
+
+}  // namespace
+
+FitResult FitPrimitive(const TriangleMesh& mesh, const FitOptions& options) {
+  CheckOptions(options);
+  const FitInput in = PrepareInput(mesh);
+  const MeshDistanceField hull_field(in.hull);
+  const BoxFit box = FitBox(in);
+  const auto [sc, sr] = internal::MinEnclosingSphere(in.points);
+  Primitive sphere;
+  sphere.shape = Sphere{sr};
+  sphere.X_OP.translation() = sc;
+  const CylFit cyl = FitCylinder(in, box.R);
+  const ConeFit cone = FitCone(in, cyl, box.R);
+  FitResult r;
+  r.candidates.push_back(Score(in, hull_field, BoxPrimitive(box), options));
+  r.candidates.push_back(Score(in, hull_field, sphere, options));
+  r.candidates.push_back(Score(in, hull_field, CylinderPrimitive(cyl), options));
+  r.candidates.push_back(Score(in, hull_field, cone.primitive, options));
+  Choose(&r, options);
+  return r;
+}
+
+FitResult FitPrimitive(const ObjectModel& object, const FitOptions& options) {
+  FitResult r = FitPrimitive(object.mesh(), options);
+  if (const auto& a = object.analytic()) {
+    // The object is this primitive: it replaces the fitted candidate of its class and is chosen.
+    const FitInput in = PrepareInput(object.mesh());
+    const MeshDistanceField hull_field(in.hull);
+    for (size_t i = 0; i < r.candidates.size(); ++i) {
+      if (r.candidates[i].primitive.shape.index() == a->shape.index()) {
+        r.candidates[i] = Score(in, hull_field, *a, options);
+        r.best_index = static_cast<int>(i);
+        r.best = *a;
+        r.fit_score = r.candidates[i].fit_score;
+      }
+    }
+  }
+  return r;
+}
+
+FitCandidate ScorePrimitive(const TriangleMesh& mesh, const Primitive& primitive,
+                            const FitOptions& options) {
+  CheckOptions(options);
+  std::string error;
+  if (!IsValidShape(primitive.shape, &error))
+    throw std::invalid_argument("ScorePrimitive: " + error);
+  const FitInput in = PrepareInput(mesh);
+  const MeshDistanceField hull_field(in.hull);
+  return Score(in, hull_field, primitive, options);
+}
+
+}  // namespace trigrasp::meshes

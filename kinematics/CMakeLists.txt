@@ -3,11 +3,12 @@ set(TRIGRASP_KINEMATICS_SOURCES
   hand_model.cc
   forward_kinematics.cc
   inverse_kinematics.cc
+  hand_collision.cc
   internal/convex_hull.cc
   internal/mesh_io.cc
 )
 trigrasp_library(kinematics
   SOURCES ${TRIGRASP_KINEMATICS_SOURCES}
-  DEPS Eigen3::Eigen
+  DEPS Eigen3::Eigen trigrasp::meshes
   PRIVATE_DEPS urdfdom::urdfdom_model Qhull::qhullcpp Qhull::qhull_r assimp::assimp
-               nlohmann_json::nlohmann_json)
+               nlohmann_json::nlohmann_json fcl)

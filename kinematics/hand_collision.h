@@ -20,7 +20,7 @@ class MeshDistanceField;
 namespace trigrasp::kinematics {
 
 /// Row gradient of a scalar w.r.t. q (1 x num_dofs); never allocates.
-using DofGradient = Eigen::Matrix<double, 1, Eigen::Dynamic, 0, 1, kMaxDofs>;
+using DofGradient = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDofs>;
 
 /// Smallest signed distance between one hand link and something else (object, table or another
 /// link). Negative = penetration depth (as far as the samples / hull resolve it).

@@ -85,16 +85,18 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
       }
     }
   }
-  // Thin out: keep the first sample (vertices come first) in each cubic cell of 0.7 * spacing,
-  // so curved hulls with many vertices do not get thousands of nearly coincident samples.
+  // Every hull vertex is kept (a convex hull's closest point to a plane is a vertex). The other
+  // samples are thinned: at most one per cubic cell of 0.7 * spacing, and none in a cell that
+  // already holds a vertex, so long thin facets do not pile up nearly coincident samples.
   const double cell = 0.7 * spacing;
   std::set<std::array<long, 3>> used;
   std::vector<Eigen::Vector3d> kept;
-  for (const auto& p : samples) {
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector3d& p = samples[i];
     const std::array<long, 3> key = {std::lround(std::floor(p.x() / cell)),
                                      std::lround(std::floor(p.y() / cell)),
                                      std::lround(std::floor(p.z() / cell))};
-    if (used.insert(key).second) kept.push_back(p);
+    if (used.insert(key).second || i < verts.size()) kept.push_back(p);
   }
   hull.samples.resize(3, kept.size());
   for (size_t i = 0; i < kept.size(); ++i) hull.samples.col(i) = kept[i];

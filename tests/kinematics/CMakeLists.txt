@@ -9,3 +9,5 @@ if(TARGET trigrasp)
     DEPS trigrasp::kinematics nlohmann_json::nlohmann_json)
   add_dependencies(kinematics_fk_command_test trigrasp)
 endif()
+trigrasp_test(kinematics_hand_collision_test SOURCES hand_collision_test.cc
+  DEPS trigrasp::kinematics trigrasp::meshes)

@@ -1,0 +1,240 @@
+#include "kinematics/hand_collision.h"
+
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "kinematics/forward_kinematics.h"
+#include "meshes/object_model.h"
+#include "meshes/signed_distance.h"
+
+namespace trigrasp::kinematics {
+
+namespace {
+
+void CheckData(const HandModel& model, const HandData& data, const char* where) {
+  if (data.num_dofs != model.num_dofs() ||
+      static_cast<int>(data.X_HL.size()) != model.num_links()) {
+    throw std::invalid_argument(std::string(where) + ": data was sized for another hand");
+  }
+}
+
+/// Min over each link's hull samples of the object's signed distance (see header).
+template <typename SignedDistanceFn>
+void ObjectDistancesImpl(const HandModel& model, const HandData& data,
+                         const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
+                         const HandObjectOptions& options, std::vector<LinkDistance>* out) {
+  CheckData(model, data, "HandObjectDistances");
+  out->clear();
+  for (int i = 0; i < model.num_links(); ++i) {
+    const LinkHull& hull = model.link(i).hull;
+    if (hull.empty() || (i == 0 && !options.include_palm)) continue;
+    const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
+    LinkDistance d;
+    d.link = i;
+    // Bounding-sphere test: sd(centre) - radius is a lower bound of the link's distance.
+    const Eigen::Vector3d c_O = X_OL * hull.center;
+    const meshes::SignedDistanceResult rc = sd(c_O);
+    if (rc.distance - hull.radius > options.cutoff_m) {
+      d.distance = rc.distance - hull.radius;
+      d.direction = rc.gradient;
+      d.p_link = c_O - hull.radius * rc.gradient;
+      d.p_L = X_OL.inverse() * d.p_link;
+      d.p_other = rc.closest_point;
+      out->push_back(d);
+      continue;
+    }
+    d.distance = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < hull.samples.cols(); ++s) {
+      const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
+      const meshes::SignedDistanceResult r = sd(p_O);
+      if (r.distance < d.distance) {
+        d.distance = r.distance;
+        d.p_link = p_O;
+        d.p_L = hull.samples.col(s);
+        d.p_other = r.closest_point;
+        d.direction = r.gradient;
+      }
+    }
+    out->push_back(d);
+  }
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+}  // namespace
+
+void HandObjectDistances(const HandModel& model, const HandData& data,
+                         const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
+                         const HandObjectOptions& options, std::vector<LinkDistance>* out) {
+  ObjectDistancesImpl(
+      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      options, out);
+}
+
+void HandObjectDistances(const HandModel& model, const HandData& data,
+                         const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
+                         const HandObjectOptions& options, std::vector<LinkDistance>* out) {
+  ObjectDistancesImpl(
+      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      options, out);
+}
+
+void HandTableDistances(const HandModel& model, const HandData& data, const Eigen::Isometry3d& X_OH,
+                        double z_table, std::vector<LinkDistance>* out) {
+  CheckData(model, data, "HandTableDistances");
+  out->clear();
+  for (int i = 0; i < model.num_links(); ++i) {
+    const LinkHull& hull = model.link(i).hull;
+    if (hull.empty()) continue;
+    const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
+    LinkDistance d;
+    d.link = i;
+    d.distance = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < hull.vertices.cols(); ++v) {
+      const Eigen::Vector3d p_O = X_OL * hull.vertices.col(v);
+      if (p_O.z() - z_table < d.distance) {
+        d.distance = p_O.z() - z_table;
+        d.p_link = p_O;
+        d.p_L = hull.vertices.col(v);
+      }
+    }
+    d.p_other = Eigen::Vector3d(d.p_link.x(), d.p_link.y(), z_table);
+    d.direction = Eigen::Vector3d::UnitZ();
+    out->push_back(d);
+  }
+}
+
+void ObjectDistanceGradient(const HandModel& model, const HandData& data,
+                            const Eigen::Isometry3d& X_OH, const LinkDistance& d, DofGradient* d_dq,
+                            Eigen::Matrix<double, 1, 6>* d_dxi) {
+  if (d.link < 0 || d.link >= model.num_links()) {
+    throw std::invalid_argument("ObjectDistanceGradient: link index out of range");
+  }
+  const Eigen::Vector3d p_H = data.X_HL[d.link] * d.p_L;
+  DofJacobian J;
+  PointJacobian(model, data, d.link, p_H, &J);
+  const Eigen::Vector3d g_H = X_OH.linear().transpose() * d.direction;
+  if (d_dq) d_dq->noalias() = g_H.transpose() * J;
+  if (d_dxi) {
+    // d p_O / d xi = [I, -[p_O - t_OH]x]  (ApplyWristTwist).
+    d_dxi->leftCols<3>() = d.direction.transpose();
+    d_dxi->rightCols<3>() = -d.direction.transpose() * Skew(d.p_link - X_OH.translation());
+  }
+}
+
+void SelfDistanceGradient(const HandModel& model, const HandData& data, const LinkDistance& d,
+                          DofGradient* d_dq) {
+  if (d.link < 0 || d.other_link < 0) {
+    throw std::invalid_argument("SelfDistanceGradient: not a self-collision pair");
+  }
+  DofJacobian Ja, Jb;
+  PointJacobian(model, data, d.link, d.p_link, &Ja);
+  PointJacobian(model, data, d.other_link, d.p_other, &Jb);
+  d_dq->noalias() = d.direction.transpose() * (Ja - Jb);
+}
+
+// ---- Self-collision (FCL convex-convex) ----
+
+struct SelfCollisionChecker::Impl {
+  const HandModel* model = nullptr;
+  double cutoff = 0.01;
+  std::vector<std::shared_ptr<fcl::Convexd>> shapes;  // per link (null without hull)
+  std::vector<std::pair<int, int>> pairs;
+};
+
+SelfCollisionChecker::SelfCollisionChecker(const HandModel& model, bool include_palm,
+                                           double cutoff_m)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(cutoff_m >= 0)) throw std::invalid_argument("SelfCollisionChecker: cutoff_m < 0");
+  impl_->model = &model;
+  impl_->cutoff = cutoff_m;
+  impl_->shapes.resize(model.num_links());
+  for (int i = 0; i < model.num_links(); ++i) {
+    const LinkHull& hull = model.link(i).hull;
+    if (hull.empty()) continue;
+    auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
+    for (int v = 0; v < hull.vertices.cols(); ++v) verts->push_back(hull.vertices.col(v));
+    auto faces = std::make_shared<std::vector<int>>();
+    for (int t = 0; t < hull.triangles.cols(); ++t) {
+      faces->push_back(3);
+      for (int k = 0; k < 3; ++k) faces->push_back(hull.triangles(k, t));
+    }
+    impl_->shapes[i] =
+        std::make_shared<fcl::Convexd>(verts, static_cast<int>(hull.triangles.cols()), faces);
+  }
+  // Pairs: links of different fingers, plus finger links against the palm (root) on request.
+  for (int a = 0; a < model.num_links(); ++a) {
+    for (int b = a + 1; b < model.num_links(); ++b) {
+      if (!impl_->shapes[a] || !impl_->shapes[b]) continue;
+      const int fa = model.link(a).finger, fb = model.link(b).finger;
+      const bool fingers = fa >= 0 && fb >= 0 && fa != fb;
+      const bool palm = include_palm && ((a == 0 && fb >= 0) || (b == 0 && fa >= 0));
+      if (fingers || palm) impl_->pairs.emplace_back(a, b);
+    }
+  }
+  // Drop pairs that overlap in the home pose q = 0 (attached parts, such as a knuckle and the
+  // palm it sits in): they would always report contact (the usual "default collision" filter).
+  HandData home(model);
+  ForwardKinematics(model, Eigen::VectorXd::Zero(model.num_dofs()), &home, FkLevel::kPoses);
+  std::vector<LinkDistance> d;
+  const double saved = impl_->cutoff;
+  impl_->cutoff = std::numeric_limits<double>::infinity();
+  Distances(home, &d);
+  impl_->cutoff = saved;
+  std::vector<std::pair<int, int>> kept;
+  for (const LinkDistance& x : d) {
+    if (x.distance > 0) kept.emplace_back(x.link, x.other_link);
+  }
+  impl_->pairs = kept;
+}
+
+SelfCollisionChecker::~SelfCollisionChecker() = default;
+SelfCollisionChecker::SelfCollisionChecker(SelfCollisionChecker&&) noexcept = default;
+SelfCollisionChecker& SelfCollisionChecker::operator=(SelfCollisionChecker&&) noexcept = default;
+
+const std::vector<std::pair<int, int>>& SelfCollisionChecker::pairs() const { return impl_->pairs; }
+
+void SelfCollisionChecker::Distances(const HandData& data, std::vector<LinkDistance>* out) const {
+  const HandModel& model = *impl_->model;
+  CheckData(model, data, "SelfCollisionChecker::Distances");
+  out->clear();
+  fcl::DistanceRequestd request(true, true);  // nearest points, signed distance
+  for (const auto& [a, b] : impl_->pairs) {
+    const LinkHull& ha = model.link(a).hull;
+    const LinkHull& hb = model.link(b).hull;
+    const Eigen::Vector3d ca = data.X_HL[a] * ha.center, cb = data.X_HL[b] * hb.center;
+    const double gap = (ca - cb).norm() - ha.radius - hb.radius;
+    if (gap > impl_->cutoff) continue;
+    fcl::DistanceResultd result;
+    const fcl::Transform3d Ta(data.X_HL[a].matrix()), Tb(data.X_HL[b].matrix());
+    fcl::distance(impl_->shapes[a].get(), Ta, impl_->shapes[b].get(), Tb, request, result);
+    LinkDistance d;
+    d.link = a;
+    d.other_link = b;
+    d.distance = result.min_distance;
+    d.p_link = result.nearest_points[0];
+    d.p_other = result.nearest_points[1];
+    d.p_L = data.X_HL[a].inverse() * d.p_link;
+    d.p_other_L = data.X_HL[b].inverse() * d.p_other;
+    Eigen::Vector3d dir = d.p_link - d.p_other;
+    if (dir.norm() < 1e-12) dir = ca - cb;
+    dir.normalize();
+    // Separated: p_a - p_b points away from b. Penetrating: the witness difference may point
+    // either way; take the sense that separates the hull centres.
+    if (d.distance < 0 && dir.dot(ca - cb) < 0) dir = -dir;
+    d.direction = dir;
+    out->push_back(d);
+  }
+}
+
+}  // namespace trigrasp::kinematics

@@ -1,0 +1,244 @@
+#include "kinematics/hand_collision.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_model.h"
+#include "kinematics/internal/mesh_io.h"
+#include "meshes/object_model.h"
+#include "meshes/primitives.h"
+
+namespace trigrasp::kinematics {
+namespace {
+
+// A wide box object whose top face is z = 0 (object frame), and a hand pose above it: the hand
+// is flipped (approach -z) so its fingers point down at the box.
+meshes::ObjectModel TableBox() {
+  meshes::Primitive p{meshes::Box{Eigen::Vector3d(0.6, 0.6, 0.2)}, Eigen::Isometry3d::Identity()};
+  p.X_OP.translation() = Eigen::Vector3d(0, 0, -0.1);
+  return meshes::ObjectModel::FromPrimitive(p, "box");
+}
+
+Eigen::Isometry3d HandAbove(double height) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).matrix();
+  X.translation() = Eigen::Vector3d(0.01, -0.02, height);
+  return X;
+}
+
+// For a half-space, the closest point of a convex hull is one of its vertices, and the hull's
+// vertices are among the distance samples, so the sample minimum against the (exact) box signed
+// distance equals the table-plane height of the hull: two independent code paths (box SDF vs
+// plane), equal to rounding. Separated (+2 cm) and penetrating (-4 mm, less than any depth to
+// another box face) cases.
+TEST(HandCollision, ObjectDistanceOfABoxFaceEqualsTableHeight) {
+  const HandModel m = LoadHand("barrett8");
+  const meshes::ObjectModel box = TableBox();
+  HandData d(m);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(8);
+  q[m.JointIndex("bh_j12_joint")] = 0.6;
+  q[m.JointIndex("bh_j32_joint")] = 1.2;
+  q[m.JointIndex("bh_j33_joint")] = 0.5;
+  ForwardKinematics(m, q, &d);
+  HandObjectOptions options;
+  options.cutoff_m = 1.0;  // query every link's samples
+  std::vector<LinkDistance> object_d, table_d;
+  // Lowest point of the hand in its own frame (largest z of any hull vertex, as it is flipped).
+  double top = -1;
+  for (const Link& link : m.links()) {
+    if (link.hull.empty()) continue;
+    const int i = m.LinkIndex(link.name);
+    top = std::max(top, (d.X_HL[i] * link.hull.vertices).row(2).maxCoeff());
+  }
+  for (double clearance : {0.02, -0.004}) {
+    const Eigen::Isometry3d X = HandAbove(top + clearance);
+    HandObjectDistances(m, d, X, box, options, &object_d);
+    HandTableDistances(m, d, X, 0.0, &table_d);
+    ASSERT_EQ(object_d.size(), table_d.size());
+    double min_obj = 1e9, min_table = 1e9;
+    for (size_t k = 0; k < object_d.size(); ++k) {
+      EXPECT_EQ(object_d[k].link, table_d[k].link);
+      // Links far above the 0.2 m-thick box see its top face too (|x|,|y| < 0.3).
+      EXPECT_NEAR(object_d[k].distance, table_d[k].distance, 1e-12)
+          << m.link(object_d[k].link).name;
+      min_obj = std::min(min_obj, object_d[k].distance);
+      min_table = std::min(min_table, table_d[k].distance);
+    }
+    EXPECT_NEAR(min_obj, clearance, 1e-12);
+    EXPECT_NEAR(min_table, clearance, 1e-12);
+  }
+}
+
+// Table distances against the raw collision-mesh vertices (the hull's lowest vertex is the mesh's
+// lowest vertex).
+TEST(HandCollision, TableDistanceMatchesRawMeshVertices) {
+  const HandModel m = LoadHand("bh282");
+  HandData d(m);
+  std::mt19937_64 rng(3);
+  Eigen::VectorXd q(4);
+  for (int i = 0; i < 4; ++i) {
+    q[i] = std::uniform_real_distribution<double>(m.q_lower()[i], m.q_upper()[i])(rng);
+  }
+  ForwardKinematics(m, q, &d);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+  X.translation() = Eigen::Vector3d(0.0, 0.1, 0.2);
+  std::vector<LinkDistance> table;
+  HandTableDistances(m, d, X, 0.05, &table);
+  for (const LinkDistance& t : table) {
+    const Link& link = m.link(t.link);
+    const Eigen::Matrix3Xd v =
+        X * d.X_HL[t.link] * link.X_LV * internal::LoadMeshVertices(link.visual_mesh);
+    EXPECT_NEAR(t.distance, v.row(2).minCoeff() - 0.05, 1e-12) << link.name;
+    EXPECT_NEAR(t.p_link.z() - t.p_other.z(), t.distance, 1e-15);
+  }
+}
+
+// Gradients of an object distance vs central differences of the same witness (h = 1e-6; the
+// witness vertex does not change for such a small step, so the distance is smooth there and the
+// error is round-off ~1e-16 / 1e-6).
+TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
+  const HandModel m = LoadHand("barrett8");
+  meshes::Primitive sphere{meshes::Sphere{0.04}, Eigen::Isometry3d::Identity()};
+  const meshes::ObjectModel object = meshes::ObjectModel::FromPrimitive(sphere, "sphere");
+  HandData d(m), dp(m);
+  Eigen::VectorXd q = 0.4 * (m.q_lower() + m.q_upper());
+  ForwardKinematics(m, q, &d);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.01, 0.02, -0.12);
+  HandObjectOptions options;
+  options.cutoff_m = 1.0;
+  std::vector<LinkDistance> dist;
+  HandObjectDistances(m, d, X, object, options, &dist);
+  const double h = 1e-6;
+  for (const LinkDistance& ld : dist) {
+    DofGradient g_q;
+    Eigen::Matrix<double, 1, 6> g_xi;
+    ObjectDistanceGradient(m, d, X, ld, &g_q, &g_xi);
+    auto distance_of_witness = [&](const HandData& data, const Eigen::Isometry3d& Xo) {
+      return object.SignedDistance(Xo * data.X_HL[ld.link] * ld.p_L).distance;
+    };
+    for (int i = 0; i < m.num_dofs(); ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      ForwardKinematics(m, qp, &dp, FkLevel::kPoses);
+      const double fp = distance_of_witness(dp, X);
+      ForwardKinematics(m, qm, &dp, FkLevel::kPoses);
+      const double fm = distance_of_witness(dp, X);
+      EXPECT_NEAR(g_q[i], (fp - fm) / (2 * h), 1e-6) << m.link(ld.link).name << " dof " << i;
+    }
+    for (int k = 0; k < 6; ++k) {
+      Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
+      xi[k] = h;
+      const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
+      const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
+      EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << m.link(ld.link).name << " xi " << k;
+    }
+  }
+}
+
+// A hand built so finger-finger distances are known in closed form: F1 is a 0.06 x 0.01 x 0.01
+// box on a prismatic joint that slides it towards F2 (axis -y) from y = +0.02; F2 is the same box
+// at y = -0.02. The y-gap is 0.04 - 0.01 - s = 0.03 - s, and the boxes overlap fully in x and z,
+// so the signed distance is 0.03 - s (penetration depth s - 0.03 for s in (0.03, 0.035]).
+constexpr char kSliderUrdf[] = R"(<?xml version="1.0"?>
+<robot name="slider">
+  <link name="palm"><collision><origin xyz="0 0 -0.05"/><geometry><box size="0.02 0.02 0.02"/></geometry></collision></link>
+  <link name="f1"><collision><origin xyz="0.03 0 0"/><geometry><box size="0.06 0.01 0.01"/></geometry></collision></link>
+  <link name="f2"><collision><origin xyz="0.03 0 0"/><geometry><box size="0.06 0.01 0.01"/></geometry></collision></link>
+  <link name="f3"><collision><origin xyz="0 0 0.2"/><geometry><box size="0.01 0.01 0.01"/></geometry></collision></link>
+  <joint name="slide" type="prismatic"><parent link="palm"/><child link="f1"/>
+    <origin xyz="0 0.02 0"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.035" effort="1" velocity="1"/></joint>
+  <joint name="turn" type="revolute"><parent link="palm"/><child link="f2"/>
+    <origin xyz="0 -0.02 0"/><axis xyz="0 1 0"/><limit lower="-0.1" upper="0.1" effort="1" velocity="1"/></joint>
+  <joint name="lift" type="prismatic"><parent link="palm"/><child link="f3"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="0" upper="0.01" effort="1" velocity="1"/></joint>
+</robot>
+)";
+constexpr char kSliderDescription[] = R"({
+  "name": "slider", "urdf": "slider.urdf",
+  "fingers": [
+    {"name": "F1", "links": ["f1"], "tip_pad": {"link": "f1", "direction": [1, 0, 0]},
+     "inner_pad": {"link": "f1", "direction": [0, -1, 0]}},
+    {"name": "F2", "links": ["f2"], "tip_pad": {"link": "f2", "direction": [1, 0, 0]},
+     "inner_pad": {"link": "f2", "direction": [0, 1, 0]}},
+    {"name": "F3", "links": ["f3"], "tip_pad": {"link": "f3", "direction": [0, 0, 1]},
+     "inner_pad": {"link": "f3", "direction": [0, 0, -1]}}
+  ],
+  "palm": {"link": "palm", "direction": [0, 0, 1]}
+})";
+
+TEST(HandCollision, SelfDistanceOfSlidingBoxesIsExact) {
+  const std::string dir = std::string(TRIGRASP_BINARY_DIR) + "/kinematics_test_tmp";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/slider.urdf") << kSliderUrdf;
+  std::ofstream(dir + "/slider.json") << kSliderDescription;
+  const HandModel m = LoadHand(dir + "/slider.json");
+  const SelfCollisionChecker checker(m, /*include_palm=*/false, /*cutoff_m=*/1.0);
+  HandData d(m);
+  std::vector<LinkDistance> out;
+  for (double s : {0.0, 0.01, 0.025, 0.033}) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+    const int slide = m.JointIndex("slide");  // every joint is a dof here: same index
+    ASSERT_EQ(m.dof_names()[slide], "slide");
+    q[slide] = s;
+    ForwardKinematics(m, q, &d);
+    checker.Distances(d, &out);
+    const LinkDistance* f1f2 = nullptr;
+    for (const LinkDistance& x : out) {
+      if (x.link == m.LinkIndex("f1") && x.other_link == m.LinkIndex("f2")) f1f2 = &x;
+    }
+    ASSERT_NE(f1f2, nullptr);
+    // FCL's GJK/EPA converge to 1e-6 (its default distance_tolerance).
+    EXPECT_NEAR(f1f2->distance, 0.03 - s, 2e-6) << "s = " << s;
+    // Moving F1 along +y (away from F2) increases the distance.
+    EXPECT_GT(f1f2->direction.y(), 0.999) << "s = " << s;
+    DofGradient g;
+    SelfDistanceGradient(m, d, *f1f2, &g);
+    EXPECT_NEAR(g[slide], -1.0, 1e-6) << "s = " << s;  // d(0.03 - s)/ds
+    if (s < 0.03) {
+      EXPECT_NEAR((f1f2->p_link - f1f2->p_other).norm(), f1f2->distance, 2e-6);
+    }
+  }
+}
+
+// Bundled hand: witness points lie on their hulls, and at q = 0 no kept pair touches.
+TEST(HandCollision, Barrett8SelfDistanceWitnessesLieOnTheHulls) {
+  const HandModel m = LoadHand("barrett8");
+  const SelfCollisionChecker checker(m, false, 1.0);
+  EXPECT_GT(checker.pairs().size(), 10u);
+  HandData d(m);
+  std::mt19937_64 rng(5);
+  std::vector<LinkDistance> out;
+  for (int t = 0; t < 20; ++t) {
+    Eigen::VectorXd q(8);
+    for (int i = 0; i < 8; ++i) {
+      q[i] = std::uniform_real_distribution<double>(m.q_lower()[i], m.q_upper()[i])(rng);
+    }
+    ForwardKinematics(m, q, &d);
+    checker.Distances(d, &out);
+    for (const LinkDistance& x : out) {
+      EXPECT_NE(m.link(x.link).finger, m.link(x.other_link).finger);
+      for (const auto& [link, p_L] :
+           {std::pair{x.link, x.p_L}, std::pair{x.other_link, x.p_other_L}}) {
+        const LinkHull& hull = m.link(link).hull;
+        const double outside =
+            (hull.planes.topRows<3>().transpose() * p_L + hull.planes.row(3).transpose())
+                .maxCoeff();
+        EXPECT_LT(outside, 1e-6);  // on or inside the hull, to FCL's 1e-6 tolerance
+      }
+      if (x.distance > 0) {
+        EXPECT_NEAR((x.p_link - x.p_other).norm(), x.distance, 1e-6);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::kinematics

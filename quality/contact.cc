@@ -26,20 +26,26 @@ std::optional<ContactModel> ParseContactModel(std::string_view name) {
 }
 
 bool QualityOptions::IsValid(std::string* error) const {
-  std::ostringstream msg;
-  if (!std::isfinite(friction) || friction < 0.0) {
-    msg << "friction: " << friction << " is not a finite number >= 0";
-  } else if (cone_edges < 3) {
-    msg << "cone_edges: " << cone_edges << " is less than 3";
-  } else if (model != ContactModel::kFrictionless && model != ContactModel::kPointWithFriction &&
-             model != ContactModel::kSoftFinger) {
-    msg << "contact_model: value " << static_cast<int>(model) << " is not a ContactModel";
-  } else if (!std::isfinite(torsional_friction) || torsional_friction < 0.0) {
-    msg << "torsional_friction: " << torsional_friction << " is not a finite number >= 0";
-  } else {
-    return true;
+  const bool friction_ok = std::isfinite(friction) && friction >= 0.0;
+  const bool edges_ok = cone_edges >= 3;
+  const bool model_ok = model == ContactModel::kFrictionless ||
+                        model == ContactModel::kPointWithFriction ||
+                        model == ContactModel::kSoftFinger;
+  const bool gamma_ok = std::isfinite(torsional_friction) && torsional_friction >= 0.0;
+  if (friction_ok && edges_ok && model_ok && gamma_ok) return true;  // no formatting on success
+  if (error != nullptr) {
+    std::ostringstream msg;
+    if (!friction_ok) {
+      msg << "friction: " << friction << " is not a finite number >= 0";
+    } else if (!edges_ok) {
+      msg << "cone_edges: " << cone_edges << " is less than 3";
+    } else if (!model_ok) {
+      msg << "contact_model: value " << static_cast<int>(model) << " is not a ContactModel";
+    } else {
+      msg << "torsional_friction: " << torsional_friction << " is not a finite number >= 0";
+    }
+    *error = msg.str();
   }
-  if (error != nullptr) *error = msg.str();
   return false;
 }
 

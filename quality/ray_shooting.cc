@@ -1,5 +1,6 @@
 #include "quality/ray_shooting.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Householder>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -10,6 +11,7 @@
 
 #include "quality/friction_cone.h"
 #include "quality/grasp_wrench_space.h"
+#include "quality/internal/wrenches.h"
 
 namespace trigrasp::quality {
 
@@ -39,7 +41,9 @@ struct RayShootingWorkspace::Impl {
   Eigen::Matrix<double, 6, Eigen::Dynamic> v;  // w - P
   Eigen::MatrixXd qr;                          // (max_wrenches) x 6, v' for the rank QR
   Eigen::VectorXd qr_work;
-  RowMatrixXd tableau;  // 8 x (max_wrenches + 7): 6 rows, phase-2 costs, phase-1 costs
+  Eigen::VectorXd cos_table, sin_table;  // cone-edge angles for table_edges edges
+  int table_edges = -1;
+  RowMatrixXd tableau;  // 8 x (max_wrenches + 1): 6 rows, phase-2 costs, phase-1 costs
   int basis[kRows];
 
   Impl(int contacts, int edges)
@@ -50,17 +54,68 @@ struct RayShootingWorkspace::Impl {
         v(6, max_wrenches),
         qr(std::max(max_wrenches, 6), 6),
         qr_work(8),
-        tableau(kRows + 2, max_wrenches + kRows + 1) {}
+        cos_table(edges),
+        sin_table(edges),
+        tableau(kRows + 2, max_wrenches + 1) {}
 
   int AffineRankOfV(int n);
   // Solves min 1'mu s.t. V mu = u, mu >= 0. Returns false on iteration limit.
   bool Simplex(int n, const Vector6d& u, int* iterations);
-  void Pivot(int width, int row, int col);
+  void Pivot(int rows, int width, int row, int col);
 };
 
 int RayShootingWorkspace::Impl::AffineRankOfV(int n) {
-  // Householder QR of v' (rows zero-padded to at least 6), then the singular values of R, which
-  // equal those of v. In place in preallocated storage: no allocation.
+  // Cheap conclusive screen first. With G = v v' = L L' (6x6), sigma_max^2 <= trace(G) and
+  // sigma_min^2 >= 1 / trace(G^-1), so r = 1 / sqrt(trace(G) trace(G^-1)) <= sigma_min /
+  // sigma_max. When r >= 1e-6 the rank is 6: the Cholesky of G is then accurate to ~kappa(G) eps
+  // <= 1e-4 relative, far inside the factor 1000 between 1e-6 and the contract's 1e-9.
+  if (n >= 7) {
+    // G = v v' (upper triangle), by plain loops: fixed 6x6, no temporaries.
+    double g[6][6] = {};
+    for (int k = 0; k < n; ++k) {
+      const double* col = v.col(k).data();
+      for (int i = 0; i < 6; ++i) {
+        for (int j = i; j < 6; ++j) g[i][j] += col[i] * col[j];
+      }
+    }
+    // Cholesky G = L L' in place (lower triangle in l), then trace(G^-1) = |L^-1|_F^2.
+    double l[6][6] = {};
+    bool ok = true;
+    double trace_g = 0.0;
+    for (int j = 0; j < 6 && ok; ++j) {
+      trace_g += g[j][j];
+      double diag = g[j][j];
+      for (int k = 0; k < j; ++k) diag -= l[j][k] * l[j][k];
+      if (!(diag > 0.0)) {
+        ok = false;
+        break;
+      }
+      l[j][j] = std::sqrt(diag);
+      for (int i = j + 1; i < 6; ++i) {
+        double s = g[j][i];
+        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+        l[i][j] = s / l[j][j];
+      }
+    }
+    if (ok) {
+      // Columns of L^-1 by forward substitution: L x = e_c.
+      double trace_g_inv = 0.0;
+      for (int col = 0; col < 6; ++col) {
+        double x[6] = {};
+        for (int i = col; i < 6; ++i) {
+          double s = i == col ? 1.0 : 0.0;
+          for (int k = col; k < i; ++k) s -= l[i][k] * x[k];
+          x[i] = s / l[i][i];
+          trace_g_inv += x[i] * x[i];
+        }
+      }
+      const double ratio2 = 1.0 / (trace_g * trace_g_inv);
+      if (std::isfinite(ratio2) && ratio2 >= 1e-12) return 6;
+    }
+  }
+  // Accurate path (rank deficient or badly conditioned sets): Householder QR of v' (rows
+  // zero-padded to at least 6), then the singular values of R, which equal those of v. In place
+  // in preallocated storage: no allocation.
   const int rows = std::max(n, 6);
   qr.topRows(rows).setZero();
   qr.topRows(n) = v.leftCols(n).transpose();
@@ -85,74 +140,85 @@ int RayShootingWorkspace::Impl::AffineRankOfV(int n) {
   return rank;
 }
 
-void RayShootingWorkspace::Impl::Pivot(int width, int row, int col) {
-  auto t = tableau.topLeftCorner(kRows + 2, width);
-  const double inv = 1.0 / t(row, col);
-  t.row(row) *= inv;
-  t(row, col) = 1.0;
-  for (int i = 0; i < kRows + 2; ++i) {
+void RayShootingWorkspace::Impl::Pivot(int rows, int width, int row, int col) {
+  // Gauss-Jordan step on the first `rows` rows (constraints + live cost rows), raw loops over the
+  // contiguous row-major tableau (columns 0..width-1).
+  const int stride = static_cast<int>(tableau.cols());
+  double* base = tableau.data();
+  double* pr = base + row * stride;
+  const double inv = 1.0 / pr[col];
+  for (int j = 0; j < width; ++j) pr[j] *= inv;
+  pr[col] = 1.0;
+  for (int i = 0; i < rows; ++i) {
     if (i == row) continue;
-    const double f = t(i, col);
-    if (f != 0.0) {
-      t.row(i) -= f * t.row(row);
-      t(i, col) = 0.0;
-    }
+    double* pi = base + i * stride;
+    const double f = pi[col];
+    if (f == 0.0) continue;
+    for (int j = 0; j < width; ++j) pi[j] -= f * pr[j];
+    pi[col] = 0.0;
   }
   basis[row] = col;
 }
 
 bool RayShootingWorkspace::Impl::Simplex(int n, const Vector6d& u, int* iterations) {
-  // Tableau columns: 0..n-1 structural mu, n..n+5 artificial, n+6 right-hand side.
-  const int width = n + kRows + 1;
-  const int rhs = n + kRows;
-  auto t = tableau.topLeftCorner(kRows + 2, width);
-  t.setZero();
+  // Tableau (row-major, stride max_wrenches + 1): rows 0..5 the constraints, row 6 the phase-2
+  // reduced costs (cost 1 on every mu), row 7 the phase-1 reduced costs (cost 1 on the
+  // artificials). Columns 0..n-1 hold mu, column n the right-hand side. Artificial columns are
+  // not stored: an artificial that leaves the basis never re-enters, and B^-1 is not needed
+  // (the final basis is re-solved from the data). basis[i] = -1 marks an artificial.
+  const int rhs = n;
+  const int width = n + 1;
+  const int stride = static_cast<int>(tableau.cols());
+  double* base = tableau.data();
+  auto at = [&](int i, int j) -> double& { return base[i * stride + j]; };
   for (int i = 0; i < kRows; ++i) {
     const double sign = u[i] < 0.0 ? -1.0 : 1.0;  // b >= 0
-    t.row(i).head(n) = sign * v.row(i).head(n);
-    t(i, n + i) = 1.0;
-    t(i, rhs) = sign * u[i];
-    basis[i] = n + i;
+    double* row = base + i * stride;
+    for (int j = 0; j < n; ++j) row[j] = sign * v(i, j);
+    row[rhs] = sign * u[i];
+    basis[i] = -1;
   }
-  // Phase-2 reduced costs (cost 1 on mu, artificials basic with cost 0) and phase-1 reduced
-  // costs (cost 1 on artificials): d_j = -sum_i T(i, j); objective row holds -value in rhs.
-  t.row(kRows).head(n).setOnes();
-  for (int i = 0; i < kRows; ++i) {
-    t.row(kRows + 1).head(n) -= t.row(i).head(n);
-    t(kRows + 1, rhs) -= t(i, rhs);
+  // Costs: phase 2 d_j = 1 (artificials basic with cost 0); phase 1 d_j = -sum_i T(i, j), and the
+  // objective rows hold -value in the rhs column.
+  double* cost2 = base + kRows * stride;
+  double* cost1 = base + (kRows + 1) * stride;
+  for (int j = 0; j < width; ++j) {
+    cost2[j] = j < n ? 1.0 : 0.0;
+    double sum = 0.0;
+    for (int i = 0; i < kRows; ++i) sum += at(i, j);
+    cost1[j] = -sum;
   }
 
   const int max_iterations = 50 * (n + kRows);
   for (int phase = 1; phase <= 2; ++phase) {
-    const int cost_row = phase == 1 ? kRows + 1 : kRows;
-    const int candidates = phase == 1 ? n + kRows : n;  // artificials may not re-enter in phase 2
+    const double* cost = phase == 1 ? cost1 : cost2;
+    const int live_rows = phase == 1 ? kRows + 2 : kRows + 1;  // phase-1 row dropped in phase 2
     int degenerate = 0;
     while (true) {
-      if (phase == 1 && -t(kRows + 1, rhs) <= 1e-14) break;  // feasible already
+      if (phase == 1 && -cost1[rhs] <= 1e-14) break;  // feasible already
       // Entering column: most negative reduced cost (Dantzig), or the first (Bland) after a run
       // of degenerate pivots, which rules out cycling.
       const bool bland = degenerate >= kDegenerateBeforeBland;
       int q = -1;
       double best = -kCostTol;
-      for (int j = 0; j < candidates; ++j) {
-        const double dj = t(cost_row, j);
-        if (dj < best) {
+      for (int j = 0; j < n; ++j) {
+        if (cost[j] < best) {
           q = j;
           if (bland) break;
-          best = dj;
+          best = cost[j];
         }
       }
       if (q < 0) break;  // optimal for this phase
-      // Ratio test; ties broken by the larger pivot element (stability), then by the smaller
-      // basic index (Bland).
+      // Ratio test; ties broken by the larger pivot element (stability), or under Bland's rule
+      // by the smaller basic index (artificials, -1, first).
       int r = -1;
       double ratio = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kRows; ++i) {
-        const double a = t(i, q);
+        const double a = at(i, q);
         if (a <= kPivotTol) continue;
-        const double ri = std::max(t(i, rhs), 0.0) / a;
+        const double ri = std::max(at(i, rhs), 0.0) / a;
         if (r < 0 || ri < ratio - 1e-15 ||
-            (ri <= ratio + 1e-15 && (bland ? basis[i] < basis[r] : a > t(r, q)))) {
+            (ri <= ratio + 1e-15 && (bland ? basis[i] < basis[r] : a > at(r, q)))) {
           r = i;
           ratio = ri;
         }
@@ -163,23 +229,26 @@ bool RayShootingWorkspace::Impl::Simplex(int n, const Vector6d& u, int* iteratio
         return false;
       }
       degenerate = ratio <= 1e-15 ? degenerate + 1 : 0;
-      Pivot(width, r, q);
+      Pivot(live_rows, width, r, q);
       if (++*iterations > max_iterations) return false;
     }
     if (phase == 1) {
       // Drive zero-valued artificials out of the basis (full affine rank: always possible).
       for (int i = 0; i < kRows; ++i) {
-        if (basis[i] < n) continue;
+        if (basis[i] >= 0) continue;
         int q = -1;
         double best = 1e-9;
         for (int j = 0; j < n; ++j) {
-          if (std::abs(t(i, j)) > best) {
-            best = std::abs(t(i, j));
+          if (std::abs(at(i, j)) > best) {
+            bool basic = false;
+            for (int k = 0; k < kRows; ++k) basic = basic || basis[k] == j;
+            if (basic) continue;
+            best = std::abs(at(i, j));
             q = j;
           }
         }
         if (q < 0) return false;
-        Pivot(width, i, q);
+        Pivot(kRows + 1, width, i, q);
         ++*iterations;
       }
     }
@@ -317,7 +386,7 @@ RayShootingResult SolveFromWrenches(RayShootingWorkspace::Impl& ws, int nw, LpSo
   Matrix6d basis_matrix;
   lp->basis_ok = true;
   for (int i = 0; i < kRows; ++i) {
-    if (ws.basis[i] >= nw) {
+    if (ws.basis[i] < 0) {
       lp->basis_ok = false;
       break;
     }
@@ -329,7 +398,7 @@ RayShootingResult SolveFromWrenches(RayShootingWorkspace::Impl& ws, int nw, LpSo
     lp->y = lu.transpose().solve(Vector6d::Ones());
     lp->phi_hat = lp->mu_b.sum();
   } else {
-    lp->phi_hat = -ws.tableau(kRows, nw + kRows);
+    lp->phi_hat = -ws.tableau(kRows, nw);
   }
   result.exit_facet_normal = lp->y;
   result.s = lp->phi_hat > 0.0 ? 1.0 / lp->phi_hat : std::numeric_limits<double>::infinity();
@@ -406,7 +475,12 @@ RayShootingResult RayShoot(const Contact* contacts, int n, const QualityOptions&
       throw std::invalid_argument("contacts[" + std::to_string(i) +
                                   "]: point or normal is not finite or the normal is zero");
     }
-    ContactWrenches(contacts[i], options, frame, ws.w.middleCols(per * i, per));
+    if (options.model != ContactModel::kFrictionless && ws.table_edges != options.cone_edges) {
+      internal::ConeAngleTable(options.cone_edges, ws.cos_table.data(), ws.sin_table.data());
+      ws.table_edges = options.cone_edges;
+    }
+    internal::ContactWrenchesWithTable(contacts[i], options, frame, ws.cos_table.data(),
+                                       ws.sin_table.data(), ws.w.middleCols(per * i, per));
   }
   LpSolution lp;
   RayShootingResult result = SolveFromWrenches(ws, nw, &lp);

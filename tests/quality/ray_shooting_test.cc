@@ -5,13 +5,30 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <random>
 #include <vector>
 
 #include "quality/grasp_wrench_space.h"
 #include "quality/qhull_reference.h"
 #include "tests/quality/test_grasps.h"
+
+// Counts heap allocations so that the no-allocation promise of RayShoot() is tested. The
+// replacement pair is malloc/free on both sides; GCC 12 cannot see that through inlining of
+// std::allocator and warns, hence the pragma.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+long g_allocations = 0;
+}  // namespace
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace trigrasp::quality {
 namespace {
@@ -357,6 +374,29 @@ TEST(RayShootingGradient, MatchesFiniteDifferences) {
   }
   // Most random grasps are smooth points; make sure the test really compared many.
   EXPECT_GE(checked, 30);
+}
+
+// Once the workspace exists, RayShoot allocates nothing (with or without gradients, any model).
+TEST(RayShootingWorkspaceTest, NoAllocationPerCall) {
+  std::mt19937_64 rng(5);
+  std::vector<std::vector<Contact>> grasps;
+  for (int i = 0; i < 30; ++i) grasps.push_back(testing::RandomSphereGrasp(rng, 3 + i % 2, 0.5));
+  grasps.push_back(SphereEquator({0, 180, 90}));
+  RayShootingWorkspace ws(4, 8);
+  const long before = g_allocations;
+  double sum = 0.0;
+  for (const auto& g : grasps) {
+    for (int model = 0; model < 3; ++model) {
+      QualityOptions o;
+      o.model = static_cast<ContactModel>(model);
+      o.torsional_friction = 0.01;
+      const RayShootingResult r =
+          RayShoot(g.data(), static_cast<int>(g.size()), o, WrenchFrame{}, &ws, model != 0);
+      sum += r.J_normalized;
+    }
+  }
+  EXPECT_EQ(g_allocations, before);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 TEST(RayShootingWorkspaceTest, RejectsBadSizes) {

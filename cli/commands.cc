@@ -6,6 +6,8 @@ namespace trigrasp::cli {
 void RegisterCommands(CLI::App& app, ExitCode* code) {
   AddQualityCommand(app, code);
   AddFkCommand(app, code);
+  AddInfoCommand(app, code);
+  AddFitCommand(app, code);
   (void)app;
   (void)code;
   AddViewCommand(app, code);

@@ -1,0 +1,65 @@
+// `trigrasp fit OBJECT`: the enclosing virtual primitive of an object (contract §6).
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "cli/meshes_json.h"
+#include "meshes/object_model.h"
+#include "meshes/primitive_fit.h"
+
+namespace trigrasp::cli {
+namespace {
+
+constexpr const char* kFitFooter =
+    R"(OBJECT: a mesh file (.obj, .stl, .ply), a primitive spec (box:sx,sy,sz  sphere:r
+  cylinder:r,h  cone:rb,rt,h, metres), 'cup', 'flask', or a bundled YCB name (e.g. 013_apple).
+Output (contract §6): {"primitive": "box"|"sphere"|"cylinder"|"cone", "dimensions": {...},
+  "pose": {"position": [3], "quaternion": [w,x,y,z]}, "fit_score",
+  "candidates": [{"primitive", "fit_score", "dimensions", "pose", "volume_ratio",
+  "rms_distance"}, ...]}; the primitive's axis is its local z, the pose is in the mesh frame.
+fit_score = (hull volume / primitive volume) * exp(-rms distance from the primitive's surface
+  to the hull / primitive circumradius), in (0, 1]. The simplest class (sphere < cylinder <
+  box < cone) within 0.03 of the best score is chosen; a cone only if it tapers by >= 20 %.
+Example:
+  trigrasp fit meshes/data/ycb/005_tomato_soup_can.obj --out can_fit.json
+Exit codes: 0 done, 2 bad input (one line on stderr).
+)";
+
+struct FitArgs {
+  std::string object;
+  std::string out;
+  double scale = 0;
+};
+
+}  // namespace
+
+void AddFitCommand(CLI::App& app, ExitCode* code) {
+  auto args = std::make_shared<FitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit", "The virtual primitive (box, sphere, cylinder, cone) enclosing an object");
+  cmd->add_option("OBJECT", args->object, "Mesh file, primitive spec, cup, flask")->required();
+  cmd->add_option("--scale", args->scale,
+                  "Multiply mesh coordinates by this factor (> 0); disables the unit check");
+  cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
+  cmd->footer(kFitFooter);
+  cmd->callback([args, cmd, code]() {
+    if (cmd->count("--scale") > 0 && !(args->scale > 0)) {
+      throw UsageError("--scale must be > 0, got " + std::to_string(args->scale));
+    }
+    meshes::MeshLoadOptions options;
+    options.scale = args->scale;
+    const meshes::ObjectModel object = meshes::LoadObject(args->object, options);
+    meshes::FitResult fit;
+    try {
+      fit = meshes::FitPrimitive(object);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError("object '" + args->object + "': " + e.what());
+    }
+    WriteOutput(args->out, Dump(FitResultToJson(fit)));
+    code->value = 0;
+  });
+}
+
+}  // namespace trigrasp::cli

@@ -46,9 +46,11 @@ TEST(PrimitiveSpecTest, ParsesEveryClass) {
   EXPECT_EQ(k.height, 0.15);
   EXPECT_NO_THROW(ParsePrimitiveSpec("cone:0.04,0,0.15"));  // a true cone (apex on top)
   // PrimitiveSpec writes 17 digits: the round trip is exact.
-  for (const char* s : {"box:0.06,0.04,0.2", "sphere:0.035", "cylinder:0.03,0.12", "cone:0.04,0.01,0.15"}) {
+  for (const char* s :
+       {"box:0.06,0.04,0.2", "sphere:0.035", "cylinder:0.03,0.12", "cone:0.04,0.01,0.15"}) {
     const Primitive p = ParsePrimitiveSpec(s);
-    EXPECT_EQ(PrimitiveSpec(ParsePrimitiveSpec(PrimitiveSpec(p.shape)).shape), PrimitiveSpec(p.shape));
+    EXPECT_EQ(PrimitiveSpec(ParsePrimitiveSpec(PrimitiveSpec(p.shape)).shape),
+              PrimitiveSpec(p.shape));
     EXPECT_EQ(PrimitiveName(p.shape), std::string(s).substr(0, std::string(s).find(':')));
   }
   EXPECT_TRUE(LooksLikePrimitiveSpec("box:1"));
@@ -177,7 +179,8 @@ TEST(IntersectRayTest, AgreesWithSignedDistanceAndTessellation) {
     for (int i = 0; i < 300; ++i) {
       const Eigen::Vector3d dir(n(rng), n(rng), n(rng));
       // Aim at a point well inside (within 0.3 of the smallest half-dimension of the centre).
-      const Eigen::Vector3d target = p.X_OP.translation() + 0.003 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const Eigen::Vector3d target =
+          p.X_OP.translation() + 0.003 * Eigen::Vector3d(n(rng), n(rng), n(rng));
       const Eigen::Vector3d origin = target - 0.5 * dir.normalized();
       const auto hit = IntersectRay(p, origin, dir);
       ASSERT_TRUE(hit) << PrimitiveName(shape);  // a ray through an interior point must hit
@@ -214,7 +217,8 @@ TEST(PrimitiveSignedDistanceTest, SphereAndBoxClosedForms) {
     const SignedDistanceResult b = PrimitiveSignedDistance(box, q);
     const SignedDistanceResult m = box_field.SignedDistance(q);
     EXPECT_NEAR(b.distance, m.distance, 1e-12);
-    EXPECT_LT((b.closest_point - m.closest_point).norm(), 1e-9 + (std::abs(b.distance) < 1e-9 ? 1 : 0));
+    EXPECT_LT((b.closest_point - m.closest_point).norm(),
+              1e-9 + (std::abs(b.distance) < 1e-9 ? 1 : 0));
     // closest = q - d grad on both sides of the surface.
     EXPECT_LT((q - b.distance * b.gradient - b.closest_point).norm(), 1e-12);
     EXPECT_NEAR(b.gradient.norm(), 1, 1e-12);
@@ -246,7 +250,8 @@ TEST(PrimitiveSignedDistanceTest, CylinderAndConeAgainstFineTessellation) {
         for (int k = 0; k < 3; ++k) {
           const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(k);
           fd[k] = (PrimitiveSignedDistance(p, q + e).distance -
-                   PrimitiveSignedDistance(p, q - e).distance) / (2 * h);
+                   PrimitiveSignedDistance(p, q - e).distance) /
+                  (2 * h);
         }
         const double tol = h / a.distance + 1e-8;
         EXPECT_LT((fd - a.gradient).norm(), tol) << PrimitiveName(shape);

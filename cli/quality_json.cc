@@ -95,7 +95,7 @@ QualityRequest ParseQualityRequestText(const std::string& text) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range (406) for 1e999
     throw UsageError(std::string("malformed JSON: ") + e.what());
   }
   return ParseQualityRequest(j);

@@ -194,6 +194,7 @@ TEST(QualityCommand, BadInputExitsTwoWithOneLine) {
        "\"normal\": [1,0,0]}]}",
        "contacts[0].normal: length 0.5 is not 1"},
       {"{\"contacts\": [{\"point\": [0.03,0,0], \"normal\": [-1,0,0]}]}", "contacts: 1 given"},
+      {"{\"contacts\": " + good_contacts + ", \"friction\": 1e999}", "malformed JSON"},
   };
   for (const auto& [input, expected] : cases) {
     const RunResult r = RunTrigrasp("quality -", input);

@@ -26,6 +26,7 @@ TEST(QualityCrossCheck, FastPathMatchesQhullOnRandomGrasps) {
   std::uniform_int_distribution<int> soft_edges_dist(3, 3);
   RayShootingWorkspace ws(4, 8);
   int force_closure = 0, not_force_closure = 0, rank_deficient = 0, compared = 0, boundary = 0;
+  int p_at_origin = 0;
   int models[3] = {0, 0, 0};
   double worst_j = 0.0;
   for (int g = 0; g < kGrasps; ++g) {
@@ -51,7 +52,10 @@ TEST(QualityCrossCheck, FastPathMatchesQhullOnRandomGrasps) {
       continue;
     }
     EXPECT_NEAR(fast.d, hull.d, 1e-14) << "grasp " << g;
-    if (fast.d <= 1e-12) continue;  // J = +inf on both (P = O): no direction to compare
+    if (fast.d <= 1e-12) {  // J = +inf on both (P = O): no direction to compare
+      ++p_at_origin;
+      continue;
+    }
     ++compared;
     // Away from the boundary the verdicts must agree exactly.
     if (std::abs(hull.s - hull.d) / hull.d > 1e-6) {
@@ -74,6 +78,7 @@ TEST(QualityCrossCheck, FastPathMatchesQhullOnRandomGrasps) {
   RecordProperty("not_force_closure", not_force_closure);
   RecordProperty("rank_deficient", rank_deficient);
   RecordProperty("boundary", boundary);
+  RecordProperty("p_at_origin", p_at_origin);
   char worst[32];
   std::snprintf(worst, sizeof worst, "%.3g", worst_j);
   RecordProperty("worst_relative_J_error", worst);

@@ -1,0 +1,172 @@
+// ObjectModel: center / torque scale vs analytic values, primitive-backed exact queries, loading.
+#include "meshes/object_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "tests/meshes/test_util.h"
+
+namespace trigrasp::meshes {
+namespace {
+
+Primitive Placed(const Shape& s, std::mt19937_64& rng) {
+  Primitive p;
+  p.shape = s;
+  p.X_OP = testing::RandomPose(rng);
+  return p;
+}
+
+// A mesh object of a tessellated primitive: its volume centroid and max vertex distance.
+// Box: the tessellation is exact. Sphere, cylinder: the tessellation is symmetric about the
+// centre (point reflection through the centre maps the vertex set to itself: rings at angles
+// 2 pi j / n, n even, and bands symmetric in z), so the centroid is the centre to round-off and
+// the rim/corner vertices lie exactly on the circumsphere.
+TEST(ObjectModelTest, CenterAndTorqueScaleOfSymmetricTessellations) {
+  std::mt19937_64 rng(1);
+  const Shape shapes[] = {Box{Eigen::Vector3d(0.1, 0.05, 0.02)}, Sphere{0.04}, Cylinder{0.03, 0.2}};
+  for (const auto& s : shapes) {
+    const Primitive p = Placed(s, rng);
+    const ObjectModel o = ObjectModel::FromMesh(Tessellate(p, 64), PrimitiveName(s));
+    EXPECT_TRUE(o.solid());
+    EXPECT_LT((o.center() - p.X_OP.translation()).norm(), 1e-15 * 1e3) << PrimitiveName(s);
+    EXPECT_NEAR(o.torque_scale(), Circumradius(s), 1e-14) << PrimitiveName(s);
+  }
+}
+
+// Frustum: every cross-section is a regular n-gon of circumradius r(z), area k r(z)^2, so the
+// centroid height is the continuous formula, exactly:
+//   z_c = h (rb^2 + 2 rb rt + 3 rt^2) / (4 (rb^2 + rb rt + rt^2)) from the bottom,
+// and rho = max over the two rims of hypot(r, z - z_c).
+TEST(ObjectModelTest, CenterAndTorqueScaleOfATessellatedFrustum) {
+  std::mt19937_64 rng(2);
+  for (const Cone& k : {Cone{0.05, 0.02, 0.1}, Cone{0.0, 0.04, 0.12}}) {
+    const Primitive p = Placed(k, rng);
+    const ObjectModel o = ObjectModel::FromMesh(Tessellate(p, 64), "cone");
+    const double a = k.bottom_radius, b = k.top_radius, h = k.height;
+    const double zc = h * (a * a + 2 * a * b + 3 * b * b) / (4 * (a * a + a * b + b * b)) - h / 2;
+    const Eigen::Vector3d expected = p.X_OP * Eigen::Vector3d(0, 0, zc);
+    EXPECT_LT((o.center() - expected).norm(), 1e-12);
+    const double rho = std::max(std::hypot(a, -h / 2 - zc), std::hypot(b, h / 2 - zc));
+    EXPECT_NEAR(o.torque_scale(), rho, 1e-12);
+  }
+}
+
+TEST(ObjectModelTest, OpenMeshUsesTheSurfaceCentroid) {
+  // A box without its top (z = +h/2) face: area-weighted centroid of the five remaining faces.
+  Primitive p;
+  p.shape = Box{Eigen::Vector3d(0.1, 0.06, 0.04)};
+  TriangleMesh m = Tessellate(p);
+  TriangleMesh open = m;
+  int kept = 0;
+  for (int t = 0; t < m.num_triangles(); ++t) {
+    bool top = true;
+    for (int k = 0; k < 3; ++k) top = top && m.vertices(2, m.triangles(k, t)) > 0;
+    if (!top) open.triangles.col(kept++) = m.triangles.col(t);
+  }
+  open.triangles.conservativeResize(3, kept);
+  ASSERT_EQ(kept, 10);
+  const ObjectModel o = ObjectModel::FromMesh(open, "open box");
+  EXPECT_FALSE(o.solid());
+  EXPECT_FALSE(o.report().closed);
+  // Faces: bottom 0.1x0.06 at z=-0.02; x-faces 0.06x0.04 at z=0 (x2); y-faces 0.1x0.04 (x2).
+  const double bottom = 0.1 * 0.06, sides = 2 * 0.06 * 0.04 + 2 * 0.1 * 0.04;
+  const double zc = bottom * -0.02 / (bottom + sides);
+  EXPECT_TRUE(o.center().isApprox(Eigen::Vector3d(0, 0, zc), 1e-12));
+  EXPECT_NEAR(o.surface_area(), bottom + sides, 1e-15);
+  EXPECT_EQ(o.volume(), 0);
+}
+
+TEST(ObjectModelTest, PrimitiveBackedQueriesAreExact) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 0.05);
+  const Primitive sphere = Placed(Sphere{0.035}, rng);
+  const Primitive box = Placed(Box{Eigen::Vector3d(0.06, 0.04, 0.2)}, rng);
+  const ObjectModel so = ObjectModel::FromPrimitive(sphere, "sphere");
+  const ObjectModel bo = ObjectModel::FromPrimitive(box, "box");
+  EXPECT_TRUE(so.analytic().has_value());
+  EXPECT_EQ(so.center(), sphere.X_OP.translation());
+  EXPECT_EQ(so.torque_scale(), 0.035);
+  EXPECT_NEAR(bo.torque_scale(), 0.5 * std::sqrt(0.06 * 0.06 + 0.04 * 0.04 + 0.2 * 0.2), 1e-15);
+  EXPECT_NEAR(bo.volume(), 0.06 * 0.04 * 0.2, 1e-18);
+  // The box tessellation is its exact surface: a second, independent distance reference.
+  const MeshDistanceField box_mesh(Tessellate(box));
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d p = sphere.X_OP.translation() + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    // Contract: signed distances of primitive-backed objects to 1e-6 (here round-off, 1e-15).
+    EXPECT_NEAR(so.SignedDistance(p).distance, (p - sphere.X_OP.translation()).norm() - 0.035,
+                1e-15);
+    const Eigen::Vector3d q = box.X_OP.translation() + Eigen::Vector3d(n(rng), n(rng), 2 * n(rng));
+    EXPECT_NEAR(bo.SignedDistance(q).distance, box_mesh.SignedDistance(q).distance, 1e-12);
+  }
+  // Rays: exact sphere hit from outside, triangle -1.
+  const Eigen::Vector3d c = sphere.X_OP.translation();
+  const auto hit = so.CastRay(c + Eigen::Vector3d(0.2, 0, 0), -Eigen::Vector3d::UnitX());
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->t, 0.2 - 0.035, 1e-15);
+  EXPECT_EQ(hit->triangle, -1);
+  // Exact bounds of a sphere.
+  EXPECT_TRUE(so.bounds().min().isApprox(c - Eigen::Vector3d::Constant(0.035)));
+}
+
+TEST(ObjectModelTest, PrincipalAxesOfABox) {
+  std::mt19937_64 rng(4);
+  const Primitive box = Placed(Box{Eigen::Vector3d(0.05, 0.1, 0.2)}, rng);
+  const Eigen::Matrix3d R = box.X_OP.linear();
+  for (const ObjectModel& o :
+       {ObjectModel::FromPrimitive(box, "p"), ObjectModel::FromMesh(Tessellate(box), "m")}) {
+    const Eigen::Matrix3d A = o.principal_axes();
+    // Smallest moment about the longest edge (local z), largest about the shortest (local x).
+    EXPECT_GT(std::abs(A.col(0).dot(R.col(2))), 1 - 1e-9);
+    EXPECT_GT(std::abs(A.col(2).dot(R.col(0))), 1 - 1e-9);
+    EXPECT_NEAR(A.determinant(), 1, 1e-12);
+    const double V = 0.05 * 0.1 * 0.2;
+    EXPECT_NEAR(o.principal_moments()[0], V / 12 * (0.05 * 0.05 + 0.1 * 0.1), 1e-12 * V);
+  }
+}
+
+TEST(ObjectModelTest, InsideOutClosedMeshIsFlipped) {
+  Primitive p;
+  p.shape = Sphere{0.05};
+  TriangleMesh m = Tessellate(p, 16);
+  m.triangles.row(1).swap(m.triangles.row(2));
+  const ObjectModel o = ObjectModel::FromMesh(m, "inverted");
+  EXPECT_GT(o.volume(), 0);
+  EXPECT_LT(o.SignedDistance(Eigen::Vector3d::Zero()).distance, 0);
+  ASSERT_FALSE(o.report().warnings.empty());
+  EXPECT_NE(o.report().warnings.back().find("flipped"), std::string::npos);
+}
+
+TEST(LoadObjectTest, SpecsProceduralNamesAndFiles) {
+  EXPECT_TRUE(LoadObject("cylinder:0.03,0.12").analytic().has_value());
+  EXPECT_EQ(LoadObject("cup").source(), "cup");
+  EXPECT_TRUE(LoadObject("flask").report().watertight);
+  const ObjectModel a = LoadObject("013_apple");
+  const ObjectModel b = LoadObject("apple");
+  const ObjectModel c = LoadObject(testing::YcbPath("013_apple"));
+  EXPECT_EQ(a.mesh().num_triangles(), 16384);
+  EXPECT_EQ(a.center(), c.center());
+  EXPECT_EQ(b.center(), c.center());
+  EXPECT_TRUE(a.solid());
+  const ObjectModel copy = a;  // copies share the immutable model
+  EXPECT_EQ(&copy.mesh(), &a.mesh());
+  try {
+    LoadObject("no_such_object");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_object"), std::string::npos);
+  }
+  EXPECT_THROW(LoadObject("box:0.06,abc"), std::invalid_argument);
+  EXPECT_THROW(LoadObject("/nonexistent/x.obj"), std::invalid_argument);
+  // An explicit scale multiplies the coordinates (and disables the unit check).
+  MeshLoadOptions grow;
+  grow.scale = 1000;
+  EXPECT_NEAR(LoadObject("058_golf_ball", grow).torque_scale(),
+              1000 * LoadObject("058_golf_ball").torque_scale(), 1e-9);
+}
+
+}  // namespace
+}  // namespace trigrasp::meshes

@@ -397,8 +397,15 @@ RayShootingResult SolveFromWrenches(RayShootingWorkspace::Impl& ws, int nw, LpSo
     lp->mu_b = lu.solve(u_hat);
     lp->y = lu.transpose().solve(Vector6d::Ones());
     lp->phi_hat = lp->mu_b.sum();
-  } else {
-    lp->phi_hat = -ws.tableau(kRows, nw);
+    // A numerically singular final basis (possible only for wrench sets barely above the rank
+    // threshold): keep the tableau's value instead of propagating inf/NaN.
+    if (!std::isfinite(lp->phi_hat) || !lp->y.allFinite() || lp->phi_hat <= 0.0) {
+      lp->basis_ok = false;
+      lp->y.setZero();
+    }
+  }
+  if (!lp->basis_ok) {
+    lp->phi_hat = std::max(-ws.tableau(kRows, nw), 0.0);
   }
   result.exit_facet_normal = lp->y;
   result.s = lp->phi_hat > 0.0 ? 1.0 / lp->phi_hat : std::numeric_limits<double>::infinity();

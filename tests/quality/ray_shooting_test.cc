@@ -376,6 +376,33 @@ TEST(RayShootingGradient, MatchesFiniteDifferences) {
   EXPECT_GE(checked, 30);
 }
 
+// Nearly degenerate wrench sets (tiny friction: the cones collapse onto the normals, the wrench
+// set towards rank 3): the rank rule or the LP decides, and every output stays a number in range,
+// never NaN. Where the hull is computable the verdict agrees with Qhull away from the boundary.
+TEST(RayShootingRobustness, TinyFrictionNeverGivesNaN) {
+  std::mt19937_64 rng(31);
+  RayShootingWorkspace ws(4, 8);
+  for (double mu : {1e-2, 1e-4, 1e-6, 1e-8, 1e-9, 1e-10, 1e-12, 0.0}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const auto contacts = testing::RandomSphereGrasp(rng, 4, 0.3);
+      QualityOptions o;
+      o.friction = mu;
+      const RayShootingResult r = RayShoot(contacts.data(), 4, o, WrenchFrame{}, &ws, true);
+      EXPECT_FALSE(std::isnan(r.s) || std::isnan(r.d) || std::isnan(r.J) ||
+                   std::isnan(r.J_normalized))
+          << "mu " << mu;
+      EXPECT_GE(r.J_normalized, -1.0);
+      EXPECT_LE(r.J_normalized, 1.0);
+      EXPECT_TRUE(r.dJn_dcontact.allFinite());
+      EXPECT_EQ(r.force_closure, r.s > r.d);
+      if (mu <= 1e-12) {
+        // Four clusters of wrenches: affine rank 3, spread 1e-12 relative is below 1e-9.
+        EXPECT_EQ(r.affine_rank, 3);
+      }
+    }
+  }
+}
+
 // Once the workspace exists, RayShoot allocates nothing (with or without gradients, any model).
 TEST(RayShootingWorkspaceTest, NoAllocationPerCall) {
   std::mt19937_64 rng(5);

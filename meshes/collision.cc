@@ -95,13 +95,37 @@ ObjectCollisionModel::ObjectCollisionModel(const ObjectModel& object) {
 
 const ObjectModel& ObjectCollisionModel::object() const { return impl_->object; }
 
+namespace {
+
+// Is p (frame S) inside the convex hull (outward facet planes)?
+bool InsideHull(const TriangleMesh& hull, const Eigen::Vector3d& p) {
+  for (int t = 0; t < hull.num_triangles(); ++t) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
+    const Eigen::Vector3d n =
+        (Eigen::Vector3d(hull.vertices.col(hull.triangles(1, t))) - a)
+            .cross(Eigen::Vector3d(hull.vertices.col(hull.triangles(2, t))) - a);
+    if (n.dot(p - a) > 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ObjectCollisionModel::Collide(const ConvexShape& shape, const Eigen::Isometry3d& X_OA) const {
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   const fcl::Transform3d tf_a(X_OA.matrix());
   fcl::collide(shape.impl_->convex.get(), tf_a, impl_->geometry.get(), impl_->X_OG, request,
                result);
-  return result.isCollision();
+  if (result.isCollision()) return true;
+  // FCL meshes are surfaces: also catch one body wholly inside the other (no surface crossing).
+  const ObjectModel& object = impl_->object;
+  if (object.solid() &&
+      object.SignedDistance(X_OA * Eigen::Vector3d(shape.vertices().col(0))).distance < 0) {
+    return true;
+  }
+  const Eigen::Vector3d p_O = object.mesh().vertices.col(object.mesh().triangles(0, 0));
+  return InsideHull(shape.mesh(), X_OA.inverse() * p_O);
 }
 
 DistanceResult ObjectCollisionModel::Distance(const ConvexShape& shape,
@@ -115,8 +139,15 @@ DistanceResult ObjectCollisionModel::Distance(const ConvexShape& shape,
     fcl::DistanceResultd res;
     fcl::distance(shape.impl_->convex.get(), tf_a, impl_->geometry.get(), impl_->X_OG, req, res);
     out.distance = res.min_distance;
-    out.p_OA = res.nearest_points[0];
-    out.p_OB = res.nearest_points[1];
+    // FCL 0.7 may return the two witnesses in swapped order for shape-vs-mesh pairs: the one on
+    // the object is the one on its surface.
+    Eigen::Vector3d p0 = res.nearest_points[0], p1 = res.nearest_points[1];
+    if (std::abs(impl_->object.SignedDistance(p0).distance) <
+        std::abs(impl_->object.SignedDistance(p1).distance)) {
+      std::swap(p0, p1);
+    }
+    out.p_OA = p0;
+    out.p_OB = p1;
     if (out.distance > 0) return out;
   }
   // Overlap: FCL 0.7's mesh penetration is unreliable; use the object's signed distance at the

@@ -54,7 +54,7 @@ class ObjectCollisionModel {
  public:
   explicit ObjectCollisionModel(const ObjectModel& object);
 
-  /// Does shape A at pose X_OA overlap the object?
+  /// Does shape A at pose X_OA overlap the object (see DistanceResult::collision)?
   bool Collide(const ConvexShape& shape, const Eigen::Isometry3d& X_OA) const;
 
   /// Distance and witness points between shape A at X_OA and the object.

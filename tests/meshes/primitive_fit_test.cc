@@ -1,0 +1,141 @@
+// Primitive fitting: recovery of random tessellated primitives, and the YCB shape classes.
+#include "meshes/primitive_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <regex>
+#include <string>
+
+#include "meshes/object_model.h"
+#include "tests/meshes/test_util.h"
+
+namespace trigrasp::meshes {
+namespace {
+
+// Acceptance of the issue: volume within 5 %, axis within 3 degrees.
+constexpr double kVolumeTol = 0.05;
+const double kCosAxisTol = std::cos(3.0 * M_PI / 180.0);
+
+Primitive Placed(const Shape& s, std::mt19937_64& rng) {
+  Primitive p;
+  p.shape = s;
+  p.X_OP = testing::RandomPose(rng);
+  return p;
+}
+
+TEST(FitPrimitiveTest, RecoversRandomBoxes) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0.02, 0.2);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::Vector3d size(u(rng), u(rng), u(rng));
+    const Primitive truth = Placed(Box{size}, rng);
+    const FitResult r = FitPrimitive(Tessellate(truth));
+    ASSERT_EQ(PrimitiveName(r.best.shape), "box") << size.transpose();
+    EXPECT_NEAR(Volume(r.best.shape) / Volume(truth.shape), 1, kVolumeTol);
+    // Each fitted axis is within 3 degrees of some true axis (edges of any length).
+    const Eigen::Matrix3d A = r.best.X_OP.linear(), T = truth.X_OP.linear();
+    for (int k = 0; k < 3; ++k)
+      EXPECT_GT((T.transpose() * A.col(k)).cwiseAbs().maxCoeff(), kCosAxisTol);
+    EXPECT_LT((r.best.X_OP.translation() - truth.X_OP.translation()).norm(), 1e-3);
+    EXPECT_GT(r.fit_score, 0.95);  // the exact box is among the candidate orientations
+  }
+}
+
+TEST(FitPrimitiveTest, RecoversRandomCylinders) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> r_dist(0.01, 0.06), h_dist(0.02, 0.25);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Cylinder c{r_dist(rng), h_dist(rng)};
+    const Primitive truth = Placed(c, rng);
+    const FitResult r = FitPrimitive(Tessellate(truth, 48));
+    ASSERT_EQ(PrimitiveName(r.best.shape), "cylinder") << c.radius << " " << c.height;
+    EXPECT_NEAR(Volume(r.best.shape) / Volume(truth.shape), 1, kVolumeTol);
+    EXPECT_GT(std::abs(r.best.X_OP.linear().col(2).dot(truth.X_OP.linear().col(2))), kCosAxisTol);
+  }
+}
+
+TEST(FitPrimitiveTest, RecoversRandomSpheres) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> r_dist(0.01, 0.1);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Primitive truth = Placed(Sphere{r_dist(rng)}, rng);
+    const FitResult r = FitPrimitive(Tessellate(truth, 32));
+    ASSERT_EQ(PrimitiveName(r.best.shape), "sphere");
+    // Minimum enclosing sphere of vertices on the sphere: the sphere itself (1e-9 relative).
+    EXPECT_NEAR(std::get<Sphere>(r.best.shape).radius / std::get<Sphere>(truth.shape).radius, 1,
+                1e-9);
+  }
+}
+
+TEST(FitPrimitiveTest, RecoversRandomFrusta) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> rb(0.03, 0.06), taper(0.3, 0.9), h(0.05, 0.2);
+  for (int trial = 0; trial < 6; ++trial) {
+    const double b = rb(rng);
+    const Cone k{b, b * (1 - taper(rng)), h(rng)};
+    const Primitive truth = Placed(k, rng);
+    const FitResult r = FitPrimitive(Tessellate(truth, 48));
+    ASSERT_EQ(PrimitiveName(r.best.shape), "cone")
+        << k.bottom_radius << " " << k.top_radius << " " << k.height;
+    EXPECT_NEAR(Volume(r.best.shape) / Volume(truth.shape), 1, kVolumeTol);
+    // bottom_radius >= top_radius by convention, so the axes agree in sign too.
+    EXPECT_GT(r.best.X_OP.linear().col(2).dot(truth.X_OP.linear().col(2)), kCosAxisTol);
+  }
+}
+
+TEST(FitPrimitiveTest, EveryCandidateEnclosesTheMesh) {
+  const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
+  const FitResult r = FitPrimitive(mesh);
+  ASSERT_EQ(r.candidates.size(), 4u);
+  for (const auto& c : r.candidates) {
+    double worst = -1;
+    for (int i = 0; i < mesh.num_vertices(); ++i) {
+      worst = std::max(worst, PrimitiveSignedDistance(c.primitive, mesh.vertices.col(i)).distance);
+    }
+    EXPECT_LT(worst, 1e-9) << PrimitiveName(c.primitive.shape);  // inside or on (round-off)
+    EXPECT_GT(c.fit_score, 0);
+    EXPECT_LE(c.fit_score, 1);
+    EXPECT_LE(c.volume_ratio, 1);
+  }
+  EXPECT_EQ(PrimitiveName(r.best.shape), PrimitiveName(r.candidates[r.best_index].primitive.shape));
+}
+
+TEST(FitPrimitiveTest, PrimitiveBackedObjectReturnsItself) {
+  const ObjectModel o = LoadObject("cylinder:0.03,0.12");
+  const FitResult r = FitPrimitive(o);
+  ASSERT_TRUE(std::holds_alternative<Cylinder>(r.best.shape));
+  EXPECT_EQ(std::get<Cylinder>(r.best.shape).radius, 0.03);
+  EXPECT_EQ(std::get<Cylinder>(r.best.shape).height, 0.12);
+}
+
+// The shape classes of the bundled scans are read from meshes/data/SOURCES.md (not copied
+// here): every box, cylinder and sphere object must be fitted with its class.
+TEST(FitPrimitiveTest, YcbShapeClassesFromSourcesMd) {
+  std::ifstream in(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/SOURCES.md");
+  ASSERT_TRUE(in);
+  const std::regex row(R"(^\| `ycb/([0-9a-z_]+)\.obj` \| ([^|]+) \|)");
+  std::map<std::string, std::string> expected;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, row)) continue;
+    const std::string cls = m[2];
+    // Classes like "box (flat)", "thin cylinder", "sphere-like"; not "cylinder + handle".
+    if (cls.find('+') != std::string::npos) continue;
+    for (const char* c : {"box", "cylinder", "sphere"}) {
+      if (cls.find(c) != std::string::npos) expected[m[1]] = c;
+    }
+  }
+  ASSERT_GE(expected.size(), 14u);  // 5 boxes, 4 cylinders, 5 spheres in the bundled table
+  for (const auto& [name, cls] : expected) {
+    const FitResult r = FitPrimitive(LoadMesh(testing::YcbPath(name)));
+    EXPECT_EQ(PrimitiveName(r.best.shape), cls) << name;
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::meshes

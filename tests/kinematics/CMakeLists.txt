@@ -11,3 +11,4 @@ if(TARGET trigrasp)
 endif()
 trigrasp_test(kinematics_hand_collision_test SOURCES hand_collision_test.cc
   DEPS trigrasp::kinematics trigrasp::meshes)
+trigrasp_test(kinematics_allocation_test SOURCES allocation_test.cc DEPS trigrasp::kinematics)

@@ -4,6 +4,7 @@
 #include <Eigen/Householder>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -70,12 +71,12 @@ int RayShootingWorkspace::Impl::AffineRankOfV(int n) {
   // sigma_max. When r >= 1e-6 the rank is 6: the Cholesky of G is then accurate to ~kappa(G) eps
   // <= 1e-4 relative, far inside the factor 1000 between 1e-6 and the contract's 1e-9.
   if (n >= 7) {
-    // G = v v' (upper triangle), by plain loops: fixed 6x6, no temporaries.
+    // G = v v' by plain loops (full 6x6, which vectorises): fixed size, no temporaries.
     double g[6][6] = {};
     for (int k = 0; k < n; ++k) {
       const double* col = v.col(k).data();
       for (int i = 0; i < 6; ++i) {
-        for (int j = i; j < 6; ++j) g[i][j] += col[i] * col[j];
+        for (int j = 0; j < 6; ++j) g[i][j] += col[i] * col[j];
       }
     }
     // Cholesky G = L L' in place (lower triangle in l), then trace(G^-1) = |L^-1|_F^2.
@@ -140,6 +141,36 @@ int RayShootingWorkspace::Impl::AffineRankOfV(int n) {
   return rank;
 }
 
+namespace {
+
+// Index of the most negative entry of cost[0..n) below `threshold` (ties: the lowest index), or
+// -1. Two branch-free passes: the minimum over four interleaved lanes (min instructions, no
+// compare chain, no mispredicted branches), then the first index holding it.
+int MostNegative(const double* cost, int n, double threshold) {
+  double m[4] = {threshold, threshold, threshold, threshold};
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    for (int l = 0; l < 4; ++l) m[l] = std::min(m[l], cost[j + l]);
+  }
+  for (; j < n; ++j) m[0] = std::min(m[0], cost[j]);
+  const double best = std::min(std::min(m[0], m[1]), std::min(m[2], m[3]));
+  if (!(best < threshold)) return -1;
+  for (j = 0; j < n; ++j) {
+    if (cost[j] == best) return j;
+  }
+  return -1;
+}
+
+// Index of the first entry of cost[0..n) below `threshold` (Bland's rule), or -1.
+int FirstNegative(const double* cost, int n, double threshold) {
+  for (int j = 0; j < n; ++j) {
+    if (cost[j] < threshold) return j;
+  }
+  return -1;
+}
+
+}  // namespace
+
 void RayShootingWorkspace::Impl::Pivot(int rows, int width, int row, int col) {
   // Gauss-Jordan step on the first `rows` rows (constraints + live cost rows), raw loops over the
   // contiguous row-major tableau (columns 0..width-1).
@@ -199,15 +230,7 @@ bool RayShootingWorkspace::Impl::Simplex(int n, const Vector6d& u, int* iteratio
       // Entering column: most negative reduced cost (Dantzig), or the first (Bland) after a run
       // of degenerate pivots, which rules out cycling.
       const bool bland = degenerate >= kDegenerateBeforeBland;
-      int q = -1;
-      double best = -kCostTol;
-      for (int j = 0; j < n; ++j) {
-        if (cost[j] < best) {
-          q = j;
-          if (bland) break;
-          best = cost[j];
-        }
-      }
+      const int q = bland ? FirstNegative(cost, n, -kCostTol) : MostNegative(cost, n, -kCostTol);
       if (q < 0) break;  // optimal for this phase
       // Ratio test; ties broken by the larger pivot element (stability), or under Bland's rule
       // by the smaller basic index (artificials, -1, first).

@@ -31,6 +31,13 @@ if(TRIGRASP_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
+# libFuzzer targets in tests/fuzz (clang only, see scripts/fuzz): coverage + ASan + UBSan everywhere.
+option(TRIGRASP_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang++)" OFF)
+if(TRIGRASP_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- Dependencies (all from Debian 12 packages; see scripts/setup) ----
 find_package(PkgConfig REQUIRED)

@@ -11,7 +11,7 @@ function(trigrasp_test name)
 endfunction()
 
 # Mirrors the library folders (benchmarks/ holds the physics-validation library).
-foreach(dir quality meshes kinematics taxonomy opt benchmarks cli python)
+foreach(dir quality meshes kinematics taxonomy opt benchmarks cli python fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

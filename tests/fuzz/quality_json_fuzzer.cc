@@ -1,0 +1,56 @@
+// libFuzzer target: the `quality` command's JSON (contract §5) — cli::ParseQualityRequestText,
+// then cli::EvaluateQualityRequest on whatever parses.
+//
+// Contract checked (cli/quality_json.h, quality/grasp_quality.h): malformed or ill-typed input
+// throws cli::UsageError, out-of-range values std::invalid_argument, nothing else; the output has
+// exactly the contract's seven fields, no NaN or infinity (J = +inf is null), J_normalized in
+// [-1, 1], s, d, epsilon, volume >= 0, and force_closure <=> s > d <=> J > 0.
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "cli/common.h"
+#include "cli/quality_json.h"
+#include "tests/fuzz/fuzz_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  trigrasp::cli::QualityRequest request;
+  try {
+    request = trigrasp::cli::ParseQualityRequestText(text);
+  } catch (const trigrasp::cli::UsageError&) {
+    return 0;  // exit 2 with a one-line message
+  }
+  nlohmann::json out;
+  try {
+    out = trigrasp::cli::EvaluateQualityRequest(request);
+  } catch (const std::invalid_argument&) {
+    return 0;  // exit 2 with a one-line message
+  }
+  TRIGRASP_FUZZ_CHECK(out.is_object() && out.size() == 7);
+  for (const char* key : {"J_normalized", "epsilon", "volume", "s", "d"}) {
+    TRIGRASP_FUZZ_CHECK(out.contains(key) && out[key].is_number());
+    TRIGRASP_FUZZ_CHECK(std::isfinite(out[key].get<double>()));
+  }
+  TRIGRASP_FUZZ_CHECK(out.contains("J") && (out["J"].is_null() || out["J"].is_number()));
+  TRIGRASP_FUZZ_CHECK(out.contains("force_closure") && out["force_closure"].is_boolean());
+  const bool fc = out["force_closure"].get<bool>();
+  const double jn = out["J_normalized"].get<double>();
+  const double s = out["s"].get<double>();
+  const double d = out["d"].get<double>();
+  TRIGRASP_FUZZ_CHECK(jn >= -1 && jn <= 1);
+  TRIGRASP_FUZZ_CHECK(s >= 0 && d >= 0);
+  TRIGRASP_FUZZ_CHECK(out["epsilon"].get<double>() >= 0 && out["volume"].get<double>() >= 0);
+  TRIGRASP_FUZZ_CHECK(fc == (s > d));
+  TRIGRASP_FUZZ_CHECK(fc == (jn > 0));
+  if (out["J"].is_null()) {
+    TRIGRASP_FUZZ_CHECK(fc);  // J = +inf only when d = 0 (P = O), a force-closure grasp
+  } else {
+    TRIGRASP_FUZZ_CHECK(fc == (out["J"].get<double>() > 0));
+  }
+  // The CLI prints it; serialisation must succeed for any result.
+  TRIGRASP_FUZZ_CHECK(!trigrasp::cli::Dump(out).empty());
+  return 0;
+}

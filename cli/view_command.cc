@@ -1,0 +1,82 @@
+// `trigrasp view GRASP.json [--out PAGE.html]`: writes the grasp viewer page for a plan.
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "cli/viewer_json.h"
+
+namespace trigrasp::cli {
+
+namespace {
+
+struct ViewArgs {
+  std::string plan_path;
+  std::string out;
+  std::string object;
+  std::string title;
+  bool quiet = false;
+};
+
+void RunView(const ViewArgs& args) {
+  nlohmann::json plan;
+  try {
+    plan = nlohmann::json::parse(ReadTextFile(args.plan_path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError("'" + args.plan_path + "' is not JSON: " + e.what());
+  }
+  if (!plan.is_object()) throw UsageError("'" + args.plan_path + "': expected a plan object");
+  if (!args.object.empty()) plan["object"]["source"] = args.object;
+  std::string out = args.out;
+  if (out.empty()) {
+    if (args.plan_path == "-") {
+      out = "-";
+    } else {
+      out = std::filesystem::path(args.plan_path).replace_extension(".html").string();
+    }
+  }
+  std::string base_dir;
+  if (args.plan_path != "-") {
+    base_dir = std::filesystem::path(args.plan_path).parent_path().string();
+  }
+  GraspPageOptions options;
+  options.title = args.title;
+  try {
+    WriteGraspPage(out, plan, base_dir, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("'" + args.plan_path + "': " + e.what());
+  }
+  if (!args.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
+}
+
+}  // namespace
+
+void AddViewCommand(CLI::App& app, ExitCode* code) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "view", "Write a self-contained HTML page that shows a planned grasp in 3-D");
+  cmd->footer(
+      "The page shows the object, the posed hand, the contacts with their friction cones, the\n"
+      "virtual primitive, and the grasp type, J, epsilon and status; drag to orbit, wheel to\n"
+      "zoom. three.js is bundled into the page: opening it fetches nothing.\n\n"
+      "Example:\n"
+      "  trigrasp plan cylinder:0.03,0.12 --out grasp.json\n"
+      "  trigrasp view grasp.json --out grasp.html");
+  cmd->add_option("GRASP", args->plan_path, "Plan JSON written by `trigrasp plan` (- = stdin)")
+      ->required();
+  cmd->add_option("--out,-o", args->out, "Page to write (default: GRASP with .html; - = stdout)");
+  cmd->add_option("--object", args->object,
+                  "Object to draw instead of the plan's object.source (mesh file or spec)");
+  cmd->add_option("--title", args->title, "Page heading (default: trigrasp: <object name>)");
+  cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on stderr");
+  cmd->callback([args, code]() {
+    RunView(*args);
+    code->value = 0;
+  });
+}
+
+}  // namespace trigrasp::cli

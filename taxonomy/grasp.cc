@@ -56,6 +56,30 @@ bool AcceptanceOptions::IsValid(std::string* error) const {
   return true;
 }
 
+Eigen::Vector3d LinkTouchPoint(const kinematics::HandModel& hand, const kinematics::HandData& data,
+                               const Eigen::Isometry3d& X_OH, kinematics::PadId pad,
+                               const Eigen::Vector3d& p_O, const Eigen::Vector3d& n_O) {
+  const kinematics::Pad& pd = hand.pad(pad);
+  const Eigen::Isometry3d X_OL = X_OH * data.X_HL[pd.link];
+  const Eigen::Vector3d pad_O = X_OL * pd.p_LP;
+  const Eigen::Matrix3Xd& v = hand.link(pd.link).hull.vertices;
+  double deepest = n_O.dot(pad_O);
+  for (int i = 0; i < v.cols(); ++i) deepest = std::max(deepest, n_O.dot(X_OL * v.col(i)));
+  Eigen::Vector3d best = pad_O;
+  double best_d = n_O.dot(pad_O) >= deepest - kTouchBand ? (pad_O - p_O).norm()
+                                                         : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < v.cols(); ++i) {
+    const Eigen::Vector3d x = X_OL * v.col(i);
+    if (n_O.dot(x) < deepest - kTouchBand) continue;
+    const double d = (x - p_O).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = x;
+    }
+  }
+  return best;
+}
+
 AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
                                  const kinematics::HandModel& hand, const PlannedGrasp& grasp,
                                  const AcceptanceOptions& options, kinematics::HandData* scratch) {
@@ -69,11 +93,12 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   r.force_closure = grasp.quality.force_closure && grasp.quality.J > 0;
 
   kinematics::ForwardKinematics(hand, grasp.q, scratch, kinematics::FkLevel::kPoses);
-  // Reach: each contact's pad, moved to O, against the contact point.
+  // Reach: where each contact's pad link touches it, against the contact point.
   r.max_reach_error_m = 0;
   r.max_surface_distance_m = 0;
   for (const GraspContact& c : grasp.contacts) {
-    const Eigen::Vector3d p_O = grasp.X_OH * scratch->pads[static_cast<int>(c.pad)].p_HP;
+    const Eigen::Vector3d p_O =
+        LinkTouchPoint(hand, *scratch, grasp.X_OH, c.pad, c.p_OC, c.nhat_OC);
     r.max_reach_error_m = std::max(r.max_reach_error_m, (p_O - c.p_OC).norm());
     r.max_surface_distance_m =
         std::max(r.max_surface_distance_m, std::abs(object.SignedDistance(c.p_OC).distance));

@@ -71,6 +71,19 @@ struct PlanResult {
   std::string message;  ///< Why, in one line (always set; on success a short summary).
 };
 
+/// Band below a link's deepest support value (along the contact normal) within which hull points
+/// count as touching: a flat face of the hull touches as a whole (0.5 mm) [m].
+inline constexpr double kTouchBand = 5e-4;
+
+/// @brief Where the link carrying `pad` touches a contact (p_O, inward normal n_O), object frame:
+/// of the link's hull vertices and the pad point, those within kTouchBand of the deepest value of
+/// n_O . x (the link's extreme points along the normal, the first to meet a surface pushed along
+/// n_O), the one closest to p_O. A tilted fingertip touches with its tip corner, a pad aligned
+/// with the surface with its pad point. `data` must hold FK of the grasp.
+Eigen::Vector3d LinkTouchPoint(const kinematics::HandModel& hand, const kinematics::HandData& data,
+                               const Eigen::Isometry3d& X_OH, kinematics::PadId pad,
+                               const Eigen::Vector3d& p_O, const Eigen::Vector3d& n_O);
+
 /// Tolerances of the acceptance check (issue 6; shared by both planners).
 struct AcceptanceOptions {
   double max_reach_error_m = 1e-3;       ///< every pad within this of its contact.
@@ -101,10 +114,11 @@ struct AcceptanceReport {
   std::string reason;  ///< "" when accepted, else the first failed check with its value.
 };
 
-/// @brief The acceptance check of both planners: force closure (grasp.quality.J > 0), every pad
-/// within max_reach_error_m of its contact (FK at grasp.q, grasp.X_OH), every contact within
-/// max_surface_distance_m of the surface (|signed distance|), no link penetrating the object by
-/// more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), with a table
+/// @brief The acceptance check of both planners: force closure (grasp.quality.J > 0), every
+/// contact within max_reach_error_m of where its pad's link touches it (LinkTouchPoint at the FK
+/// of grasp.q, grasp.X_OH: the pad point itself when the pad faces the surface), every contact
+/// within max_surface_distance_m of the surface (|signed distance|), no link penetrating the object
+/// by more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), with a table
 /// nothing below it, and q within the joint limits. Does not modify the grasp.
 /// @param[in,out] scratch HandData for `hand` (FK of the grasp on return).
 /// @throws std::invalid_argument if q has the wrong size or an option is bad.

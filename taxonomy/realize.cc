@@ -1,5 +1,6 @@
 #include "taxonomy/realize.h"
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -38,6 +39,36 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const Preform& pref
     targets.push_back(t);
   }
   *ik = kinematics::SolveIk(hand, targets, seed.X_OH, seed.q, options.ik, scratch);
+  if (options.match_normals) {
+    // Stage 2: positions only, from the normal-aligned solution (the pads keep facing the
+    // contacts, and the points are met exactly where the normals alone could not all be met).
+    for (kinematics::IkTarget& t : targets) t.n_O.reset();
+    const int iterations = ik->iterations;
+    *ik = kinematics::SolveIk(hand, targets, ik->X_OH, ik->q, options.ik, scratch);
+    ik->iterations += iterations;
+  }
+  // Touch refinement: a pad whose link is tilted against the surface touches with another
+  // point (LinkTouchPoint, e.g. the fingertip corner). Move each pad target by the error between
+  // that touch point and the contact, so the link's touching point lands on the contact.
+  for (int round = 0; round < options.touch_rounds; ++round) {
+    kinematics::ForwardKinematics(hand, ik->q, scratch, kinematics::FkLevel::kPoses);
+    double worst = 0;
+    for (int i = 0; i < contacts.count; ++i) {
+      // The palm is wide and flat: it keeps its pad on the contact (IK aligned its normal).
+      if (targets[i].pad == kinematics::PadId::kPalm) continue;
+      const quality::Contact& c = contacts.contacts[i].contact;
+      const Eigen::Vector3d touch =
+          LinkTouchPoint(hand, *scratch, ik->X_OH, targets[i].pad, c.p_OC, c.nhat_OC);
+      const Eigen::Vector3d pad_O = ik->X_OH * scratch->pads[static_cast<int>(targets[i].pad)].p_HP;
+      const Eigen::Vector3d error = c.p_OC - touch;
+      worst = std::max(worst, error.norm());
+      targets[i].p_O = pad_O + error;
+    }
+    if (worst <= options.touch_tolerance_m) break;
+    const int iterations = ik->iterations;
+    *ik = kinematics::SolveIk(hand, targets, ik->X_OH, ik->q, options.ik, scratch);
+    ik->iterations += iterations;
+  }
 
   PlannedGrasp g;
   g.type = preform.type();

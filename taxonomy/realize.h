@@ -31,13 +31,19 @@ IkSeed MakeIkSeed(const kinematics::HandModel& hand, const Preform& preform,
 /// Options of RealizeGrasp.
 struct RealizeOptions {
   kinematics::IkOptions ik;  ///< SolveIk options.
-  /// Ask IK to align each pad's normal with its contact normal too (harder to reach, but the
-  /// pads then push along the normals).
-  bool match_normals = false;
+  /// First solve with each pad's normal aligned with its contact normal (the pad faces the
+  /// surface, so the link does not dig in), then positions only from that solution.
+  bool match_normals = true;
+  /// Touch refinement rounds (see RealizeGrasp), 0 = pads exactly on the contacts.
+  int touch_rounds = 4;
+  /// Stop refining when every link touches within this of its contact [m].
+  double touch_tolerance_m = 1e-4;
 };
 
-/// @brief Solves IK from MakeIkSeed for the preform's pads on the contacts and returns the grasp
-/// (type, preform description, X_OH, q, contacts with finger and link names). Quality and the
+/// @brief Solves IK from MakeIkSeed for the preform's pads on the contacts (first with normals,
+/// then positions only), then refines: while a pad's link touches its contact elsewhere than at
+/// the pad (LinkTouchPoint), the pad target moves by that error and IK runs again. Returns the
+/// grasp (type, preform description, X_OH, q, contacts with finger and link names). Quality and the
 /// acceptance measures are left for the caller.
 /// @param[out] ik the IK result (iterations, residual).
 PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const Preform& preform,

@@ -147,6 +147,7 @@ class HandModelBuilder {
   double sample_spacing_ = 0.006;
   // Per link: raw collision-mesh points in the link frame (for pad derivation and hulls).
   std::vector<Eigen::Matrix3Xd> collision_points_;
+  std::vector<std::string> collision_keys_;  // per link: origin + geometry of its collisions
   // Per movable joint: master joint name from URDF mimic (or description), multiplier, offset.
   struct Follow {
     std::string master;
@@ -269,9 +270,18 @@ void HandModelBuilder::LoadUrdf() {
     }
     // Collision points (all collision elements, origin and scale applied).
     std::vector<Eigen::Vector3d> pts;
+    std::ostringstream key;  // identifies identical collision geometry (hulls are shared)
+    key.precision(17);
     for (const auto& col : ul->collision_array) {
       if (!col || !col->geometry) continue;
       const Eigen::Isometry3d X_LC = ToIsometry(col->origin);
+      key << X_LC.matrix().reshaped().transpose() << ';' << col->geometry->type << ';';
+      if (col->geometry->type == urdf::Geometry::MESH) {
+        const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
+        key << mesh.filename << ';' << mesh.scale.x << ',' << mesh.scale.y << ',' << mesh.scale.z;
+      } else {
+        key << "primitive@" << m_.links_.size();  // primitives are cheap: never shared
+      }
       Eigen::Matrix3Xd v;
       if (col->geometry->type == urdf::Geometry::MESH) {
         const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
@@ -288,6 +298,7 @@ void HandModelBuilder::LoadUrdf() {
     Eigen::Matrix3Xd P(3, pts.size());
     for (size_t i = 0; i < pts.size(); ++i) P.col(i) = pts[i];
     collision_points_.push_back(std::move(P));
+    collision_keys_.push_back(key.str());
 
     const int self = static_cast<int>(m_.links_.size());
     m_.links_.push_back(std::move(link));
@@ -438,10 +449,19 @@ void HandModelBuilder::SetupFingers() {
 }
 
 void HandModelBuilder::SetupCollision() {
+  // Links with identical collision geometry (the Barrett fingers share three meshes) share one
+  // Qhull run.
+  std::map<std::string, int> built;
   for (size_t i = 0; i < m_.links_.size(); ++i) {
     if (collision_points_[i].cols() == 0) continue;
+    const auto it = built.find(collision_keys_[i]);
+    if (it != built.end()) {
+      m_.links_[i].hull = m_.links_[it->second].hull;
+      continue;
+    }
     m_.links_[i].hull = internal::BuildHull(collision_points_[i], sample_spacing_,
                                             m_.urdf_path_ + ": link " + m_.links_[i].name);
+    built.emplace(collision_keys_[i], static_cast<int>(i));
   }
 }
 

@@ -25,9 +25,20 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
   std::vector<Eigen::Vector4d> planes;
   std::map<int, int> vertex_index;  // qhull point id -> hull vertex index
   std::vector<Eigen::Vector3d> verts;
+  // Mesh files repeat every vertex once per triangle corner: drop exact duplicates first
+  // (Qhull is several times slower on them).
+  std::vector<std::array<double, 3>> unique(points.cols());
+  for (int i = 0; i < points.cols(); ++i) {
+    unique[i] = {points(0, i), points(1, i), points(2, i)};
+  }
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  if (unique.size() < 4) throw std::invalid_argument(what + ": fewer than 4 distinct points");
+  const Eigen::Map<const Eigen::Matrix3Xd> input(unique[0].data(), 3,
+                                                 static_cast<Eigen::Index>(unique.size()));
   try {
     orgQhull::Qhull qh;
-    qh.runQhull("", 3, static_cast<int>(points.cols()), points.data(), "Qt");
+    qh.runQhull("", 3, static_cast<int>(input.cols()), input.data(), "Qt");
     for (const orgQhull::QhullFacet& f : qh.facetList()) {
       if (!f.isGood()) continue;
       const orgQhull::QhullHyperplane h = f.hyperplane();
@@ -40,7 +51,7 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
         auto it = vertex_index.find(id);
         if (it == vertex_index.end()) {
           it = vertex_index.emplace(id, static_cast<int>(verts.size())).first;
-          verts.push_back(points.col(id));
+          verts.push_back(input.col(id));
         }
         t[k++] = it->second;
       }

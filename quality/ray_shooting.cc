@@ -66,57 +66,9 @@ struct RayShootingWorkspace::Impl {
 };
 
 int RayShootingWorkspace::Impl::AffineRankOfV(int n) {
-  // Cheap conclusive screen first. With G = v v' = L L' (6x6), sigma_max^2 <= trace(G) and
-  // sigma_min^2 >= 1 / trace(G^-1), so r = 1 / sqrt(trace(G) trace(G^-1)) <= sigma_min /
-  // sigma_max. When r >= 1e-6 the rank is 6: the Cholesky of G is then accurate to ~kappa(G) eps
-  // <= 1e-4 relative, far inside the factor 1000 between 1e-6 and the contract's 1e-9.
-  if (n >= 7) {
-    // G = v v' by plain loops (full 6x6, which vectorises): fixed size, no temporaries.
-    double g[6][6] = {};
-    for (int k = 0; k < n; ++k) {
-      const double* col = v.col(k).data();
-      for (int i = 0; i < 6; ++i) {
-        for (int j = 0; j < 6; ++j) g[i][j] += col[i] * col[j];
-      }
-    }
-    // Cholesky G = L L' in place (lower triangle in l), then trace(G^-1) = |L^-1|_F^2.
-    double l[6][6] = {};
-    bool ok = true;
-    double trace_g = 0.0;
-    for (int j = 0; j < 6 && ok; ++j) {
-      trace_g += g[j][j];
-      double diag = g[j][j];
-      for (int k = 0; k < j; ++k) diag -= l[j][k] * l[j][k];
-      if (!(diag > 0.0)) {
-        ok = false;
-        break;
-      }
-      l[j][j] = std::sqrt(diag);
-      for (int i = j + 1; i < 6; ++i) {
-        double s = g[j][i];
-        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-        l[i][j] = s / l[j][j];
-      }
-    }
-    if (ok) {
-      // Columns of L^-1 by forward substitution: L x = e_c.
-      double trace_g_inv = 0.0;
-      for (int col = 0; col < 6; ++col) {
-        double x[6] = {};
-        for (int i = col; i < 6; ++i) {
-          double s = i == col ? 1.0 : 0.0;
-          for (int k = col; k < i; ++k) s -= l[i][k] * x[k];
-          x[i] = s / l[i][i];
-          trace_g_inv += x[i] * x[i];
-        }
-      }
-      const double ratio2 = 1.0 / (trace_g * trace_g_inv);
-      if (std::isfinite(ratio2) && ratio2 >= 1e-12) return 6;
-    }
-  }
-  // Accurate path (rank deficient or badly conditioned sets): Householder QR of v' (rows
-  // zero-padded to at least 6), then the singular values of R, which equal those of v. In place
-  // in preallocated storage: no allocation.
+  // Householder QR of v' (rows zero-padded to at least 6), then the singular values of R, which
+  // equal those of v. In place in preallocated storage: no allocation. Called only when the LP
+  // basis does not certify full rank (see SolveFromWrenches).
   const int rows = std::max(n, 6);
   qr.topRows(rows).setZero();
   qr.topRows(n) = v.leftCols(n).transpose();
@@ -256,6 +208,8 @@ bool RayShootingWorkspace::Impl::Simplex(int n, const Vector6d& u, int* iteratio
       if (++*iterations > max_iterations) return false;
     }
     if (phase == 1) {
+      // Infeasible (u not in the cone of the v_k): only when the affine rank is below 6.
+      if (-cost1[rhs] > 1e-9) return false;
       // Drive zero-valued artificials out of the basis (full affine rank: always possible).
       for (int i = 0; i < kRows; ++i) {
         if (basis[i] >= 0) continue;
@@ -390,35 +344,58 @@ RayShootingResult SolveFromWrenches(RayShootingWorkspace::Impl& ws, int nw, LpSo
 
   RayShootingResult result;
   result.d = p.norm();
-  result.affine_rank = ws.AffineRankOfV(nw);
-  if (result.affine_rank < 6) {
+  auto rank_deficient = [&](int rank) {
     // Not force closure, s = 0, so J = J_normalized = -1 (also when d = 0, e.g. two antipodal
     // frictionless contacts, where (s - d)/d is 0/0: the contract's verdict comes first).
-    result.status = RayShootingStatus::kRankDeficient;
-    return result;
-  }
+    RayShootingResult r;
+    r.d = result.d;
+    r.affine_rank = rank;
+    r.iterations = result.iterations;
+    r.status = RayShootingStatus::kRankDeficient;
+    lp->basis_ok = false;
+    return r;
+  };
+  if (nw < 7) return rank_deficient(ws.AffineRankOfV(nw));  // N points: affine rank <= N - 1
 
   // Direction u_hat of the ray P -> O (an arbitrary fixed direction when P = O exactly). The
   // gauge is positively homogeneous, so s = 1 / phi(u_hat) directly.
   const Vector6d u_hat = result.d > 0.0 ? Vector6d(-p / result.d) : Vector6d(Vector6d::Unit(0));
   const bool solved = ws.Simplex(nw, u_hat, &result.iterations);
+
+  // The final basis B (6 columns of v) certifies the affine rank: v v' >= B B', so
+  // sigma_min(v) >= sigma_min(B) >= 1 / |B^-1|_F, and sigma_max(v) <= |v|_F. When that lower
+  // bound on sigma_min / sigma_max is >= 1e-6 the rank is 6 (the LU of B is then accurate to far
+  // better than the factor 1000 between 1e-6 and the contract's 1e-9). Otherwise, or when the
+  // simplex failed, the rank comes from the SVD.
+  Matrix6d basis_matrix;
+  lp->basis_ok = solved;
+  for (int i = 0; i < kRows && lp->basis_ok; ++i) {
+    if (ws.basis[i] < 0) {
+      lp->basis_ok = false;
+    } else {
+      basis_matrix.col(i) = ws.v.col(ws.basis[i]);
+    }
+  }
+  bool certified = false;
+  Matrix6d b_inv;
+  if (lp->basis_ok) {
+    const Eigen::PartialPivLU<Matrix6d> lu(basis_matrix);
+    b_inv = lu.inverse();
+    const double bound = 1.0 / (b_inv.norm() * ws.v.leftCols(nw).norm());
+    certified = std::isfinite(bound) && bound >= 1e-6;
+  }
+  if (!certified) {
+    const int rank = ws.AffineRankOfV(nw);
+    if (rank < 6) return rank_deficient(rank);
+  }
+  result.affine_rank = 6;
   result.status = solved ? RayShootingStatus::kSolved : RayShootingStatus::kIterationLimit;
 
   // Re-solve from the final basis with the original data (removes tableau round-off):
-  // B mu_B = u_hat, B' y = 1.
-  Matrix6d basis_matrix;
-  lp->basis_ok = true;
-  for (int i = 0; i < kRows; ++i) {
-    if (ws.basis[i] < 0) {
-      lp->basis_ok = false;
-      break;
-    }
-    basis_matrix.col(i) = ws.v.col(ws.basis[i]);
-  }
+  // mu_B = B^-1 u_hat, y = B^-T 1.
   if (lp->basis_ok) {
-    const Eigen::PartialPivLU<Matrix6d> lu(basis_matrix);
-    lp->mu_b = lu.solve(u_hat);
-    lp->y = lu.transpose().solve(Vector6d::Ones());
+    lp->mu_b = b_inv * u_hat;
+    lp->y = b_inv.transpose() * Vector6d::Ones();
     lp->phi_hat = lp->mu_b.sum();
     // A numerically singular final basis (possible only for wrench sets barely above the rank
     // threshold): keep the tableau's value instead of propagating inf/NaN.

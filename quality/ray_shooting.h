@@ -22,8 +22,8 @@ inline constexpr int kMaxContacts = 16;
 enum class RayShootingStatus {
   kSolved,          ///< full affine rank; the LP was solved.
   kRankDeficient,   ///< affine rank < 6: not force closure, s = 0 (contract §3).
-  kIterationLimit,  ///< the simplex hit its iteration cap (not seen in practice); s from the last
-                    ///< basis.
+  kIterationLimit,  ///< the simplex stopped without an optimal basis (iteration cap or round-off
+                    ///< on a barely full-rank set; not seen in tests): s from the last tableau.
 };
 
 /// Per-contact gradient block: column i = [d/d p_OC (3); d/d nhat_OC (3)] of contact i.

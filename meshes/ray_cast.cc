@@ -13,9 +13,18 @@
 
 namespace trigrasp::meshes {
 
+// Everything a hit needs about its triangle in one cache-aligned record (3 lines instead of ~7
+// scattered loads): vertices, unit face normal, corner normals.
+struct alignas(64) PackedTriangle {
+  double v[9];
+  double n[3];
+  double corner[9];
+};
+
 struct MeshRayCaster::Impl {
   TriangleMesh mesh;
   internal::MeshNormals normals;
+  std::vector<PackedTriangle> packed;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
 
@@ -33,6 +42,17 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
   auto impl = std::make_shared<Impl>();
   impl->mesh = mesh;
   impl->normals = internal::ComputeMeshNormals(mesh, kSmoothNormalCreaseAngle);
+  impl->packed.resize(mesh.num_triangles());
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    PackedTriangle& p = impl->packed[t];
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        p.v[3 * k + c] = mesh.vertices(c, mesh.triangles(k, t));
+        p.corner[3 * k + c] = impl->normals.corner(c, 3 * t + k);
+      }
+      p.n[k] = impl->normals.face(k, t);
+    }
+  }
   // One build thread: the machine is shared and a 16k-triangle build takes milliseconds.
   impl->device = rtcNewDevice("threads=1");
   if (impl->device == nullptr) throw std::runtime_error("MeshRayCaster: rtcNewDevice failed");
@@ -102,10 +122,8 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
 
   // Refine in double precision against the hit triangle's plane (Embree works in float).
   const int tri = static_cast<int>(rh.hit.primID);
-  const TriangleMesh& m = impl_->mesh;
-  const Eigen::Vector3d a = m.vertices.col(m.triangles(0, tri));
-  const Eigen::Vector3d b = m.vertices.col(m.triangles(1, tri));
-  const Eigen::Vector3d c = m.vertices.col(m.triangles(2, tri));
+  const PackedTriangle& pt = impl_->packed[tri];
+  const Eigen::Map<const Eigen::Vector3d> a(pt.v), b(pt.v + 3), c(pt.v + 6);
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double denom = n.dot(d);
   double t = rh.ray.tfar;
@@ -137,8 +155,12 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
     v = std::clamp(v, 0.0, 1.0 - u);
   }
   hit.barycentric = Eigen::Vector2d(u, v);
-  hit.face_normal = impl_->normals.face.col(tri);
-  hit.smooth_normal = internal::InterpolateCornerNormals(impl_->normals, tri, hit.barycentric);
+  hit.face_normal = Eigen::Map<const Eigen::Vector3d>(pt.n);
+  const Eigen::Vector3d sn = (1 - u - v) * Eigen::Map<const Eigen::Vector3d>(pt.corner) +
+                             u * Eigen::Map<const Eigen::Vector3d>(pt.corner + 3) +
+                             v * Eigen::Map<const Eigen::Vector3d>(pt.corner + 6);
+  const double sl = sn.norm();
+  hit.smooth_normal = sl > 0 ? Eigen::Vector3d(sn / sl) : hit.face_normal;
   return hit;
 }
 

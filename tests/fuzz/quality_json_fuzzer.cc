@@ -23,6 +23,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const trigrasp::cli::UsageError&) {
     return 0;  // exit 2 with a one-line message
   }
+  // Bounded cost: the reference measures (epsilon, volume) build a 6-D Qhull hull of every
+  // contact wrench, whose cost explodes with the count (cone_edges 410 x 3 contacts runs for
+  // minutes; an open finding, tests/fuzz/open/quality_json/). Up to 256 wrenches (16 soft
+  // contacts with the default 8 edges) the fuzzer evaluates.
+  const long per_contact = request.options.model == trigrasp::quality::ContactModel::kFrictionless
+                               ? 1
+                           : request.options.model == trigrasp::quality::ContactModel::kSoftFinger
+                               ? 2L * request.options.cone_edges
+                               : request.options.cone_edges;
+  if (static_cast<long>(request.contacts.size()) * per_contact > 256) return 0;
   nlohmann::json out;
   try {
     out = trigrasp::cli::EvaluateQualityRequest(request);

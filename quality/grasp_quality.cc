@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quality/grasp_wrench_space.h"
 #include "quality/qhull_reference.h"
 #include "quality/ray_shooting.h"
 
@@ -70,6 +71,13 @@ GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
                                   const QualityOptions& options, const WrenchFrame& frame) {
   const std::vector<Contact> valid = ValidateContacts(contacts, options, frame);
   const int n = static_cast<int>(valid.size());
+  const long wrenches = static_cast<long>(n) * WrenchesPerContact(options);
+  if (wrenches > kMaxHullWrenches) {
+    throw std::invalid_argument("cone_edges: " + std::to_string(options.cone_edges) + " with " +
+                                std::to_string(n) + " contacts gives " + std::to_string(wrenches) +
+                                " wrenches; the hull for epsilon and volume supports at most " +
+                                std::to_string(kMaxHullWrenches));
+  }
   RayShootingWorkspace workspace(std::max(n, 2), std::max(options.cone_edges, 3));
   const RayShootingResult ray = RayShoot(valid.data(), n, options, frame, &workspace);
   GraspQuality q;

@@ -11,6 +11,11 @@
 
 namespace trigrasp::quality {
 
+/// Most wrench points EvaluateGraspQuality() hands to Qhull. A 6-D hull's cost grows about as
+/// N^2.5 (measured here: 24 points 10 ms, 128 points 0.6 s, 256 points 6 s of CPU under load), so
+/// larger sets (e.g. cone_edges 410 x 3 contacts, minutes) are refused up front.
+inline constexpr int kMaxHullWrenches = 256;
+
 /// Quality of one grasp (contract §3, §5).
 struct GraspQuality {
   bool force_closure = false;  ///< s > d.
@@ -36,7 +41,8 @@ double DefaultTorqueScale(const std::vector<Contact>& contacts, const Eigen::Vec
 
 /// Full evaluation: validates, then s, d, J, J_normalized from the fast LP path and epsilon,
 /// volume from a Qhull hull of W. About 1 ms (Qhull dominates); use RayShoot() in inner loops.
-/// @throws std::invalid_argument on bad input (see ValidateContacts()).
+/// @throws std::invalid_argument on bad input (see ValidateContacts()), and naming cone_edges
+/// when the grasp has more than kMaxHullWrenches wrench points.
 /// @throws std::runtime_error with Qhull's message if Qhull fails on a full-rank wrench set.
 GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
                                   const QualityOptions& options, const WrenchFrame& frame);

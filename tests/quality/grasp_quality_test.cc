@@ -63,6 +63,13 @@ TEST(GraspQualityValidation, RejectsBadInputNamingTheField) {
   bad_o = QualityOptions{};
   bad_o.torsional_friction = -0.01;
   ExpectInvalid(good, bad_o, f, "torsional_friction:");
+  // Too many wrench points for the hull: refused at once (a 6-D hull of 1230 points would take
+  // minutes; fuzz finding cone_edges_410_three_contacts).
+  bad_o = QualityOptions{};
+  bad_o.cone_edges = 410;
+  ExpectInvalid(good, bad_o, f, "cone_edges: 410 with 3 contacts gives 1230 wrenches");
+  bad_o.model = ContactModel::kFrictionless;  // 3 wrenches: the edge count is irrelevant
+  EXPECT_NO_THROW(EvaluateGraspQuality(good, bad_o, f));
   ExpectInvalid(good, o, Frame(0.0), "torque_scale:");
   ExpectInvalid(good, o, Frame(-1.0), "torque_scale:");
   ExpectInvalid(good, o, Frame(std::nan("")), "torque_scale:");

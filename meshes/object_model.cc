@@ -179,6 +179,12 @@ std::string FindBundled(const std::string& name) {
 }  // namespace
 
 ObjectModel LoadObject(const std::string& path_or_spec, const MeshLoadOptions& options) {
+  const bool built_in =
+      LooksLikePrimitiveSpec(path_or_spec) || path_or_spec == "cup" || path_or_spec == "flask";
+  if (built_in && options.scale != 0) {
+    throw std::invalid_argument("object '" + path_or_spec +
+                                "': scale applies to mesh files only (give the size in metres)");
+  }
   if (LooksLikePrimitiveSpec(path_or_spec)) {
     return ObjectModel::FromPrimitive(ParsePrimitiveSpec(path_or_spec), path_or_spec);
   }

@@ -87,7 +87,8 @@ class ObjectModel {
 /// name (`cup`, `flask`, see procedural.h), or a mesh file (LoadMesh). A bare name of a bundled
 /// YCB scan (e.g. `013_apple` or `apple`) that is not an existing file resolves to
 /// meshes/data/ycb/<name>.obj. `options.scale` applies to mesh files only.
-/// @throws std::invalid_argument naming the object on any error.
+/// @throws std::invalid_argument naming the object on any error, including a non-zero scale
+///   with a primitive spec or procedural name.
 ObjectModel LoadObject(const std::string& path_or_spec, const MeshLoadOptions& options = {});
 
 /// Folder of the bundled YCB scans (meshes/data/ycb in the source tree).

@@ -160,6 +160,10 @@ TEST(LoadObjectTest, SpecsProceduralNamesAndFiles) {
     EXPECT_NE(std::string(e.what()).find("no_such_object"), std::string::npos);
   }
   EXPECT_THROW(LoadObject("box:0.06,abc"), std::invalid_argument);
+  MeshLoadOptions scaled;
+  scaled.scale = 2;
+  EXPECT_THROW(LoadObject("sphere:0.05", scaled), std::invalid_argument);
+  EXPECT_THROW(LoadObject("cup", scaled), std::invalid_argument);
   EXPECT_THROW(LoadObject("/nonexistent/x.obj"), std::invalid_argument);
   // An explicit scale multiplies the coordinates (and disables the unit check).
   MeshLoadOptions grow;

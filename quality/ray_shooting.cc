@@ -271,6 +271,7 @@ namespace {
 void AccumulateContactGradient(const Contact& c, const QualityOptions& options,
                                const WrenchFrame& frame,
                                const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& a,
+                               const double* cos_table, const double* sin_table,
                                Eigen::Ref<Vector6d> grad) {
   const Eigen::Vector3d& n = c.nhat_OC;
   const Eigen::Vector3d r = c.p_OC - frame.center;
@@ -293,13 +294,11 @@ void AccumulateContactGradient(const Contact& c, const QualityOptions& options,
   const int m = options.cone_edges;
   const double mu = options.friction;
   const bool soft = options.model == ContactModel::kSoftFinger;
-  constexpr double kTwoPi = 6.283185307179586476925286766559;
   // Coefficients of dn, dt1, dt2 in sum_j b_j . df_j with b_j = a_f + (a_t x r) / rho.
   Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), b1 = Eigen::Vector3d::Zero(),
                   b2 = Eigen::Vector3d::Zero();
   for (int j = 0; j < m; ++j) {
-    const double ang = kTwoPi * j / m;
-    const double cj = std::cos(ang), sj = std::sin(ang);
+    const double cj = cos_table[j], sj = sin_table[j];
     const Eigen::Vector3d f = n + mu * (cj * basis.t1 + sj * basis.t2);
     const int cols = soft ? 2 : 1;
     for (int k = 0; k < cols; ++k) {
@@ -510,6 +509,7 @@ RayShootingResult RayShoot(const Contact* contacts, int n, const QualityOptions&
     for (int i = 0; i < kRows; ++i) a.col(ws.basis[i]) -= d * lp.mu_b[i] * lp.y;
     for (int i = 0; i < n; ++i) {
       AccumulateContactGradient(contacts[i], options, frame, a.middleCols(per * i, per),
+                                ws.cos_table.data(), ws.sin_table.data(),
                                 result.dphi_dcontact.col(i));
     }
     result.dJn_dcontact = dJn_dphi * result.dphi_dcontact;

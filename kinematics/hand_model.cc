@@ -1,5 +1,6 @@
 #include "kinematics/hand_model.h"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -94,6 +95,24 @@ Eigen::Matrix3Xd PrimitivePoints(const urdf::Geometry& g) {
   for (size_t i = 0; i < pts.size(); ++i) v.col(i) = pts[i];
   return v;
 }
+
+/// Captures urdfdom's console_bridge messages while a URDF is parsed, so the library prints
+/// nothing and the first error can go into the exception. console_bridge's handler is
+/// process-wide: the previous handler is restored on exit (parse hands from one thread at a time
+/// if another thread also relies on console_bridge output).
+class UrdfLogCapture : public console_bridge::OutputHandler {
+ public:
+  UrdfLogCapture() { console_bridge::useOutputHandler(this); }
+  ~UrdfLogCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfLogCapture(const UrdfLogCapture&) = delete;
+  UrdfLogCapture& operator=(const UrdfLogCapture&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (first_error.empty() && level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      first_error = text;
+    }
+  }
+  std::string first_error;
+};
 
 }  // namespace
 
@@ -201,8 +220,16 @@ void HandModelBuilder::LoadDescription(const std::string& path) {
 void HandModelBuilder::LoadUrdf() {
   const std::string& path = m_.urdf_path_;
   if (!std::filesystem::exists(path)) Fail(desc_path_ + ".urdf", "no such file " + path);
-  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(path);
-  if (!urdf) Fail(path, "cannot parse URDF");
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::string parse_error;
+  {
+    UrdfLogCapture capture;
+    urdf = urdf::parseURDFFile(path);
+    parse_error = capture.first_error;
+  }
+  if (!urdf) {
+    Fail(path, "cannot parse URDF" + (parse_error.empty() ? "" : " (" + parse_error + ")"));
+  }
   urdf::LinkConstSharedPtr root = urdf->getRoot();
   if (!root) Fail(path, "URDF has no root link");
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();

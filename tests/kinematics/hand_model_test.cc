@@ -230,5 +230,26 @@ TEST(HandModel, BadInputNamesTheProblem) {
   EXPECT_THROW(LoadHand("no_such_hand"), std::invalid_argument);
 }
 
+// A malformed URDF: urdfdom's own error goes into the exception, nothing is printed.
+TEST(HandModel, MalformedUrdfIsReportedWithoutPrinting) {
+  WriteFile(TempPath("broken.urdf"),
+            R"(<robot name="b"><link name="a"/><link name="c"/><joint name="j" type="revolute">)"
+            R"(<parent link="a"/><child link="c"/></joint></robot>)");
+  std::string desc = kToyDescription;
+  desc.replace(desc.find("toy.urdf"), 8, "broken.urdf");
+  WriteFile(TempPath("broken.json"), desc);
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  try {
+    LoadHand(TempPath("broken.json"));
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.urdf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("limits"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
 }  // namespace
 }  // namespace trigrasp::kinematics

@@ -87,6 +87,44 @@ TEST(FitPrimitiveTest, RecoversRandomFrusta) {
   }
 }
 
+// Scan-like shapes that are not exact primitives: flattened ellipsoids, superellipsoid "rounded"
+// boxes and rounded cylinders (exponent 8), each with 0.4 % radial noise, random sizes.
+TriangleMesh Deformed(int kind, const Eigen::Vector3d& s, std::mt19937_64& rng) {
+  Primitive unit;
+  unit.shape = Sphere{1.0};
+  TriangleMesh m = Tessellate(unit, 64);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int i = 0; i < m.num_vertices(); ++i) {
+    const Eigen::Vector3d u = m.vertices.col(i);
+    double n = 1;
+    if (kind == 1) {
+      n = std::pow(std::pow(std::abs(u.x()), 8) + std::pow(std::abs(u.y()), 8) +
+                       std::pow(std::abs(u.z()), 8),
+                   0.125);
+    } else if (kind == 2) {
+      n = std::pow(std::pow(std::hypot(u.x(), u.y()), 8) + std::pow(std::abs(u.z()), 8), 0.125);
+    }
+    m.vertices.col(i) = (u / n).cwiseProduct(s) * (1 + noise(rng));
+  }
+  return m;
+}
+
+TEST(FitPrimitiveTest, ClassifiesNoisyRoundedShapes) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.02, 0.12), flat(0.82, 1.0);
+  const char* expected[] = {"sphere", "box", "cylinder"};
+  for (int kind = 0; kind < 3; ++kind) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Eigen::Vector3d s(u(rng), u(rng), u(rng));
+      if (kind == 0) s = s.x() * Eigen::Vector3d(1, flat(rng), flat(rng));  // up to 18 % flattened
+      if (kind == 2) s.y() = s.x();
+      const Primitive truth = Placed(Sphere{1.0}, rng);  // only its pose is used
+      const FitResult r = FitPrimitive(TransformMesh(Deformed(kind, s, rng), truth.X_OP));
+      EXPECT_EQ(PrimitiveName(r.best.shape), expected[kind]) << s.transpose();
+    }
+  }
+}
+
 TEST(FitPrimitiveTest, EveryCandidateEnclosesTheMesh) {
   const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
   const FitResult r = FitPrimitive(mesh);

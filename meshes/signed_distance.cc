@@ -87,12 +87,18 @@ struct Nearest {
 
 void FindNearest(const MeshDistanceField::Impl& m, const Eigen::Vector3d& p, Nearest* best) {
   const auto& nodes = m.tree.nodes();
-  int stack[2 * internal::AabbTree::kMaxDepth + 4];
+  // Stack of (node, squared distance to its box): each box distance is computed once.
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[2 * internal::AabbTree::kMaxDepth + 4];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, internal::SquaredDistanceToBox(nodes[0].box, p)};
   while (top > 0) {
-    const auto& node = nodes[stack[--top]];
-    if (internal::SquaredDistanceToBox(node.box, p) >= best->d2) continue;
+    const Entry e = stack[--top];
+    if (e.d2 >= best->d2) continue;
+    const auto& node = nodes[e.node];
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
         const double* q = &m.packed[9 * static_cast<size_t>(i)];
@@ -114,11 +120,11 @@ void FindNearest(const MeshDistanceField::Impl& m, const Eigen::Vector3d& p, Nea
     const double dl = internal::SquaredDistanceToBox(nodes[node.left].box, p);
     const double dr = internal::SquaredDistanceToBox(nodes[node.right].box, p);
     if (dl < dr) {
-      if (dr < best->d2) stack[top++] = node.right;
-      stack[top++] = node.left;
+      if (dr < best->d2) stack[top++] = {node.right, dr};
+      stack[top++] = {node.left, dl};
     } else {
-      if (dl < best->d2) stack[top++] = node.left;
-      stack[top++] = node.right;
+      if (dl < best->d2) stack[top++] = {node.left, dl};
+      stack[top++] = {node.right, dr};
     }
   }
 }

@@ -8,6 +8,7 @@ void RegisterCommands(CLI::App& app, ExitCode* code) {
   AddFkCommand(app, code);
   AddInfoCommand(app, code);
   AddFitCommand(app, code);
+  AddValidateCommand(app, code);
   (void)app;
   (void)code;
   AddViewCommand(app, code);

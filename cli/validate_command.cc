@@ -1,0 +1,105 @@
+// `trigrasp validate PLAN.json`: replays a planned grasp in MuJoCo (contract §7, last paragraph).
+// Exit 0 held, 1 dropped (the JSON names the failing phase), 2 bad input.
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "benchmarks/physics/grasp_validation.h"
+#include "benchmarks/physics/physics_object.h"
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "cli/physics_json.h"
+#include "kinematics/hand_model.h"
+#include "meshes/primitives.h"
+
+namespace trigrasp::cli {
+namespace {
+
+struct ValidateArgs {
+  std::string plan_path;
+  std::string out;
+  physics::ValidationOptions options;
+};
+
+// A relative mesh path in a plan is taken relative to the working directory, or else to the
+// plan's folder; specs (box:..., cup, bundled names) pass through unchanged.
+std::string ResolveSource(const std::string& source, const std::string& plan_path) {
+  namespace fs = std::filesystem;
+  if (meshes::LooksLikePrimitiveSpec(source) || fs::exists(source) || plan_path == "-") {
+    return source;
+  }
+  const fs::path beside = fs::path(plan_path).parent_path() / source;
+  if (fs::path(source).is_relative() && fs::exists(beside)) return beside.string();
+  return source;
+}
+
+void RunValidate(const ValidateArgs& args, ExitCode* code) {
+  const std::string& what = args.plan_path == "-" ? std::string("<stdin>") : args.plan_path;
+  std::string error;
+  if (!args.options.IsValid(&error)) throw UsageError(error);
+  nlohmann::json plan;
+  try {
+    plan = nlohmann::json::parse(ReadTextFile(args.plan_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError(what + ": not valid JSON (" + e.what() + ")");
+  }
+  PlanForValidation parsed;
+  kinematics::HandModel hand = [&] {
+    try {
+      parsed = ParsePlanForValidation(plan, what);
+      return kinematics::LoadHand(parsed.hand);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  Eigen::VectorXd joints;
+  physics::PhysicsObject object;
+  try {
+    joints = JointVectorFromNames(hand, parsed.joints, what);
+    object = physics::LoadPhysicsObject(ResolveSource(parsed.object_source, args.plan_path));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(what + ": " + e.what());
+  }
+  physics::ValidationResult result;
+  try {
+    result = physics::ValidateGrasp(hand, object, parsed.X_OH, joints, args.options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(what + ": " + e.what());
+  }
+  nlohmann::json out = ValidationResultToJson(result);
+  out["plan"] = args.plan_path;
+  out["hand"] = parsed.hand;
+  out["object"] = PhysicsObjectToJson(object);
+  out["settings"] = ValidationOptionsToJson(args.options);
+  WriteOutput(args.out, Dump(out));
+  code->value = result.held ? 0 : 1;
+}
+
+}  // namespace
+
+void AddValidateCommand(CLI::App& app, ExitCode* code) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Replay a planned grasp in MuJoCo: hand fixed at the wrist pose, fingers squeezed, object "
+      "free (100 g), 1 g pushes along +-x, +-y, +-z for 2 s each. Exit 0 held, 1 dropped.");
+  cmd->add_option("plan", args->plan_path, "Plan JSON written by `trigrasp plan` (- = stdin)")
+      ->required();
+  cmd->add_option("--out", args->out, "Write the JSON result here (atomically) instead of stdout");
+  cmd->add_option("--friction", args->options.sliding_friction, "Sliding friction (0.6)");
+  cmd->add_option("--torsional-friction", args->options.torsional_friction,
+                  "Torsional friction, metres (0.02)");
+  cmd->add_option("--mass", args->options.object_mass, "Object mass, kg (0.1)");
+  cmd->add_option("--squeeze", args->options.squeeze,
+                  "Extra flexion beyond the planned joints, rad (0.1)");
+  cmd->add_option("--push-time", args->options.push_time, "Seconds per push direction (2)");
+  cmd->add_flag("--gravity", args->options.gravity,
+                "Gravity -z (object frame) on during every stage (default off: the pushes are "
+                "the load)");
+  cmd->callback([args, code] { RunValidate(*args, code); });
+}
+
+}  // namespace trigrasp::cli

@@ -12,6 +12,7 @@ void RegisterCommands(CLI::App& app, ExitCode* code) {
   (void)app;
   (void)code;
   AddViewCommand(app, code);
+  AddPlanCommand(app, code);
 }
 
 }  // namespace trigrasp::cli

@@ -1,10 +1,9 @@
 #include "cli/plan_json.h"
 
 #include <Eigen/Geometry>
-#include <type_traits>
-#include <variant>
 
 #include "cli/common.h"
+#include "cli/meshes_json.h"
 #include "cli/quality_json.h"
 #include "taxonomy/grasp_type.h"
 
@@ -26,26 +25,9 @@ nlohmann::json PoseToJson(const Eigen::Isometry3d& X) {
 }
 
 nlohmann::json PlanPrimitiveToJson(const meshes::Primitive& primitive, double fit_score) {
-  nlohmann::json dims = std::visit(
-      [](const auto& s) -> nlohmann::json {
-        using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, meshes::Box>) {
-          return {{"size", Vec(s.size)}};
-        } else if constexpr (std::is_same_v<T, meshes::Sphere>) {
-          return {{"radius", s.radius}};
-        } else if constexpr (std::is_same_v<T, meshes::Cylinder>) {
-          return {{"radius", s.radius}, {"height", s.height}};
-        } else {
-          return {{"bottom_radius", s.bottom_radius},
-                  {"top_radius", s.top_radius},
-                  {"height", s.height}};
-        }
-      },
-      primitive.shape);
-  return {{"primitive", meshes::PrimitiveName(primitive.shape)},
-          {"dimensions", dims},
-          {"pose", PoseToJson(primitive.X_OP)},
-          {"fit_score", JsonNumber(fit_score)}};
+  nlohmann::json j = PrimitiveToJson(primitive);
+  j["fit_score"] = JsonNumber(fit_score);
+  return j;
 }
 
 nlohmann::json PlannedGraspToJson(const taxonomy::PlannedGrasp& grasp,

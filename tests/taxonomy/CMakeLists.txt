@@ -2,4 +2,8 @@
 if(TARGET trigrasp_taxonomy)
   trigrasp_test(taxonomy_preform_test SOURCES preform_test.cc DEPS trigrasp::taxonomy)
   trigrasp_test(taxonomy_random_planner_test SOURCES random_planner_test.cc DEPS trigrasp::taxonomy)
+  # Runs the built binary (TRIGRASP_BINARY_DIR/cli/trigrasp).
+  trigrasp_test(taxonomy_plan_command_test SOURCES plan_command_test.cc
+    DEPS nlohmann_json::nlohmann_json)
+  add_dependencies(taxonomy_plan_command_test trigrasp)
 endif()

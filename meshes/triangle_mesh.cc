@@ -242,6 +242,11 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
     const std::string data = ReadFile(path);
     mesh = IsBinaryStl(data) ? ReadBinaryStl(data) : ReadWithAssimp(path, true);
   } else if (ext == "ply") {
+    // assimp 5.2 loops forever on a PLY header that never ends (a truncated file); found by
+    // tests/fuzz (fuzz_mesh_ply, tests/fuzz/crashes/mesh_ply/), so such files are refused here.
+    if (ReadFile(path).find("end_header") == std::string::npos) {
+      Fail(path, "PLY header has no end_header line (truncated file?)");
+    }
     mesh = ReadWithAssimp(path, false);
   } else {
     Fail(path, "unsupported format '." + ext + "' (use .obj, .stl or .ply)");

@@ -202,6 +202,10 @@ TEST(LoadMeshTest, BadInputsNameTheFile) {
   WriteText(dir.File("index.obj"), TetObj() + "f 1 2 9\n");
   ExpectInvalid([&] { LoadMesh(dir.File("index.obj")); }, {"index.obj", "out of range"});
 
+  // A PLY header that never ends (truncated file): assimp 5.2 would loop forever on it.
+  WriteText(dir.File("truncated.ply"), "ply\nformat ascii 1.0\nelement vertex 4\n");
+  ExpectInvalid([&] { LoadMesh(dir.File("truncated.ply")); }, {"truncated.ply", "end_header"});
+
   WriteText(dir.File("garbage.ply"), "this is not a ply file\n");
   ExpectInvalid([&] { LoadMesh(dir.File("garbage.ply")); }, {"garbage.ply"});
 }

@@ -1,0 +1,17 @@
+# The Python module `trigrasp` (pybind11 + numpy), contract §8. Built into ${CMAKE_BINARY_DIR}/python
+# as trigrasp.cpython-*.so: `PYTHONPATH=<build>/python python3 -c "import trigrasp"`.
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(WARNING "trigrasp Python module skipped: Python3 development files or pybind11 missing")
+  return()
+endif()
+
+# NO_EXTRAS: no LTO (it would re-optimise every static library at link time, slowly).
+pybind11_add_module(trigrasp_python MODULE NO_EXTRAS trigrasp_module.cc)
+set_target_properties(trigrasp_python PROPERTIES
+  OUTPUT_NAME trigrasp
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_include_directories(trigrasp_python PRIVATE ${TRIGRASP_SOURCE_ROOT})
+target_link_libraries(trigrasp_python PRIVATE trigrasp_json)
+target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")

@@ -1,0 +1,18 @@
+# gnuplot: scaling plots. Usage: gnuplot -e "dir='results/scaling'" plot_scaling.gp
+set terminal pngcairo size 800,500 font "Sans,11"
+set grid
+set key off
+
+set output dir."/mesh_size.png"
+set title "Contact query (3 rays + ray shooting) vs mesh size, median"
+set xlabel "triangles"
+set ylabel "time per query [us]"
+set logscale x
+plot dir."/mesh_size.dat" using 1:2 with linespoints lw 2 pt 7
+
+unset logscale x
+set output dir."/cone_edges.png"
+set title "Ray-shooting force-closure test (3 contacts) vs friction-cone edges, median"
+set xlabel "cone edges m"
+set ylabel "time per test [us]"
+plot dir."/cone_edges.dat" using 1:2 with linespoints lw 2 pt 7

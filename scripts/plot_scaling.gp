@@ -4,15 +4,17 @@ set grid
 set key off
 
 set output dir."/mesh_size.png"
-set title "Contact query (3 rays + ray shooting) vs mesh size, median"
+set title "Contact query (3 rays + ray shooting) vs mesh size, median CPU time"
 set xlabel "triangles"
-set ylabel "time per query [us]"
+set ylabel "CPU time per query [us]"
+set yrange [0:*]
 set logscale x
 plot dir."/mesh_size.dat" using 1:2 with linespoints lw 2 pt 7
 
 unset logscale x
 set output dir."/cone_edges.png"
-set title "Ray-shooting force-closure test (3 contacts) vs friction-cone edges, median"
+set title "Ray-shooting force-closure test (3 contacts) vs friction-cone edges, median CPU time"
 set xlabel "cone edges m"
-set ylabel "time per test [us]"
+set ylabel "CPU time per test [us]"
+set yrange [0:*]
 plot dir."/cone_edges.dat" using 1:2 with linespoints lw 2 pt 7

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "opt/internal/margin_core.h"
+#include "opt/internal/nnls.h"
 
 namespace trigrasp::opt {
 namespace {
@@ -91,20 +92,24 @@ class MarginTnlp : public Ipopt::TNLP {
       x_l[j] = zl[j];
       x_u[j] = zu[j];
     }
+    const bool gauge = core_.gauge();
     for (int k = 0; k < nw; ++k) {
       x_l[nz + k] = 0.0;
-      x_u[nz + k] = 1.0;
+      x_u[nz + k] = gauge ? 1e19 : 1.0;
     }
-    x_l[n - 1] = 0.0;
-    x_u[n - 1] = settings_.t_max;
-    for (int i = 0; i < 7; ++i) g_l[i] = g_u[i] = 0.0;
-    g_l[6] = g_u[6] = 1.0;
-    const int ng = m - 7;
+    if (!gauge) {
+      x_l[n - 1] = settings_.t_min;
+      x_u[n - 1] = settings_.t_max;
+    }
+    const int r0 = core_.first_problem_row();
+    for (int i = 0; i < r0; ++i) g_l[i] = g_u[i] = 0.0;
+    if (!gauge) g_l[6] = g_u[6] = 1.0;
+    const int ng = m - r0;
     Eigen::VectorXd gl(ng), gu(ng);
     core_.problem()->GetConstraintBounds(&gl, &gu);
     for (int i = 0; i < ng; ++i) {
-      g_l[7 + i] = gl[i];
-      g_u[7 + i] = gu[i];
+      g_l[r0 + i] = gl[i];
+      g_u[r0 + i] = gu[i];
     }
     return true;
   }
@@ -116,18 +121,40 @@ class MarginTnlp : public Ipopt::TNLP {
     const int nz = core_.num_params(), nw = core_.num_wrenches();
     for (int j = 0; j < nz; ++j) x[j] = z0_[j];
     for (int k = 0; k < nw; ++k) x[nz + k] = 1.0 / nw;
-    x[n - 1] = 0.0;
+    if (core_.gauge()) {
+      // Any μ ≥ 0 with Σ μ_k (w_k − P) = −P (NNLS), shifted by ε·1 into the interior.
+      if (settings_.warm_start_lp && core_.Update(x)) {
+        const Eigen::Matrix<double, 6, Eigen::Dynamic>& W = core_.wrenches();
+        const Eigen::Matrix<double, 6, 1> P = W.rowwise().mean();
+        Eigen::VectorXd mu;
+        internal::SolveNnls(Eigen::MatrixXd(W.colwise() - P), Eigen::VectorXd(-P), &mu);
+        const double eps = std::max(1e-4, 0.05 * mu.sum()) / nw;
+        for (int k = 0; k < nw; ++k) x[nz + k] = mu[k] + eps;
+      }
+      return true;
+    }
+    x[n - 1] = settings_.t_min;
+    if (settings_.warm_start_lp && core_.Update(x)) {
+      Eigen::VectorXd lambda;
+      const double t0 = internal::RayShootingByNnls(core_.wrenches(), settings_.t_max, &lambda);
+      if (0.9 * t0 > settings_.t_min) {
+        for (int k = 0; k < nw; ++k) x[nz + k] = 0.9 * lambda[k] + 0.1 / nw;
+        x[n - 1] = 0.9 * t0;
+      }
+    }
     return true;
   }
 
-  bool eval_f(Index n, const Number* x, bool /*new_x*/, Number& obj_value) override {
-    obj_value = -x[n - 1];
+  bool eval_f(Index /*n*/, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    if (!core_.Update(x)) return false;
+    obj_value = core_.Objective();
     return true;
   }
 
-  bool eval_grad_f(Index n, const Number* /*x*/, bool /*new_x*/, Number* grad_f) override {
-    std::fill(grad_f, grad_f + n, 0.0);
-    grad_f[n - 1] = -1.0;
+  bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    if (!core_.Update(x)) return false;
+    (void)n;
+    core_.ObjectiveGradient(grad_f);
     return true;
   }
 
@@ -148,7 +175,7 @@ class MarginTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index /*n*/, const Number* x, bool /*new_x*/, Number /*obj_factor*/, Index /*m*/,
+  bool eval_h(Index /*n*/, const Number* x, bool /*new_x*/, Number obj_factor, Index /*m*/,
               const Number* lambda, bool /*new_lambda*/, Index /*nele*/, Index* iRow, Index* jCol,
               Number* values) override {
     if (values == nullptr) {
@@ -156,7 +183,7 @@ class MarginTnlp : public Ipopt::TNLP {
       return true;
     }
     if (!core_.Update(x)) return false;
-    core_.HessianValues(lambda, values);
+    core_.HessianValues(obj_factor, lambda, values);
     return true;
   }
 
@@ -169,7 +196,7 @@ class MarginTnlp : public Ipopt::TNLP {
     return std::chrono::steady_clock::now() < deadline_;
   }
 
-  void finalize_solution(Ipopt::SolverReturn /*status*/, Index n, const Number* x,
+  void finalize_solution(Ipopt::SolverReturn /*status*/, Index /*n*/, const Number* x,
                          const Number* /*z_L*/, const Number* /*z_U*/, Index m, const Number* g,
                          const Number* /*lambda*/, Number /*obj_value*/,
                          const Ipopt::IpoptData* /*ip_data*/,
@@ -177,13 +204,15 @@ class MarginTnlp : public Ipopt::TNLP {
     const int nz = core_.num_params(), nw = core_.num_wrenches();
     out_->z = Eigen::Map<const Eigen::VectorXd>(x, nz);
     out_->lambda = Eigen::Map<const Eigen::VectorXd>(x + nz, nw);
-    out_->t = x[n - 1];
-    const int ng = m - 7;
+    core_.Update(x);
+    out_->t = core_.margin_t();
+    const int r0 = core_.first_problem_row();
+    const int ng = m - r0;
     Eigen::VectorXd gl(ng), gu(ng);
     core_.problem()->GetConstraintBounds(&gl, &gu);
     double viol = 0;
     for (int i = 0; i < ng; ++i) {
-      viol = std::max({viol, gl[i] - g[7 + i], g[7 + i] - gu[i]});
+      viol = std::max({viol, gl[i] - g[r0 + i], g[r0 + i] - gu[i]});
     }
     out_->max_constraint_violation = viol;
     out_->solved = true;
@@ -193,6 +222,133 @@ class MarginTnlp : public Ipopt::TNLP {
   internal::MarginCore core_;
   MarginSettings settings_;
   Eigen::VectorXd z0_;
+  MarginSolution* out_;
+  std::chrono::steady_clock::time_point deadline_;
+};
+
+// Feasibility restoration: z nearest to z0 (scaled) satisfying the problem's rows g(z).
+//   minimise ½ Σ_j ((z_j − z0_j)/scale_j)²  subject to  g_lower ≤ g(z) ≤ g_upper, z bounds.
+class FeasibilityTnlp : public Ipopt::TNLP {
+ public:
+  FeasibilityTnlp(MarginProblem* problem, const MarginSettings& settings, const Eigen::VectorXd& z0,
+                  const Eigen::VectorXd& scale, MarginSolution* out)
+      : problem_(problem), settings_(settings), z0_(z0), out_(out) {
+    w_ = scale.cwiseAbs2().cwiseInverse();
+    nz_ = problem->num_params();
+    ng_ = problem->num_constraints();
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(settings.time_limit_s));
+  }
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = nz_;
+    m = ng_;
+    nnz_jac_g = nz_ * ng_;
+    nnz_h_lag = nz_;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index /*n*/, Number* x_l, Number* x_u, Index /*m*/, Number* g_l,
+                       Number* g_u) override {
+    Eigen::VectorXd zl(nz_), zu(nz_), gl(ng_), gu(ng_);
+    problem_->GetBounds(&zl, &zu);
+    problem_->GetConstraintBounds(&gl, &gu);
+    for (int j = 0; j < nz_; ++j) {
+      x_l[j] = zl[j];
+      x_u[j] = zu[j];
+    }
+    for (int i = 0; i < ng_; ++i) {
+      g_l[i] = gl[i];
+      g_u[i] = gu[i];
+    }
+    return true;
+  }
+  bool get_starting_point(Index /*n*/, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
+    if (!init_x) return false;
+    for (int j = 0; j < nz_; ++j) x[j] = z0_[j];
+    return true;
+  }
+  bool eval_f(Index /*n*/, const Number* x, bool /*new_x*/, Number& f) override {
+    f = 0;
+    for (int j = 0; j < nz_; ++j) f += 0.5 * w_[j] * (x[j] - z0_[j]) * (x[j] - z0_[j]);
+    return true;
+  }
+  bool eval_grad_f(Index /*n*/, const Number* x, bool /*new_x*/, Number* g) override {
+    for (int j = 0; j < nz_; ++j) g[j] = w_[j] * (x[j] - z0_[j]);
+    return true;
+  }
+  bool eval_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Number* g) override {
+    if (!Update(x)) return false;
+    for (int i = 0; i < ng_; ++i) g[i] = g_[i];
+    return true;
+  }
+  bool eval_jac_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Index /*nele*/,
+                  Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      int e = 0;
+      for (int i = 0; i < ng_; ++i) {
+        for (int j = 0; j < nz_; ++j, ++e) {
+          iRow[e] = i;
+          jCol[e] = j;
+        }
+      }
+      return true;
+    }
+    if (!Update(x)) return false;
+    int e = 0;
+    for (int i = 0; i < ng_; ++i) {
+      for (int j = 0; j < nz_; ++j, ++e) values[e] = dg_(i, j);
+    }
+    return true;
+  }
+  bool eval_h(Index /*n*/, const Number* /*x*/, bool /*new_x*/, Number obj_factor, Index /*m*/,
+              const Number* /*lambda*/, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
+              Index* jCol, Number* values) override {
+    // Objective Hessian exactly; the constraints' second derivatives are not formed.
+    for (int j = 0; j < nz_; ++j) {
+      if (values == nullptr) {
+        iRow[j] = jCol[j] = j;
+      } else {
+        values[j] = obj_factor * w_[j] + settings_.proximal_weight;
+      }
+    }
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return std::chrono::steady_clock::now() < deadline_;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index /*n*/, const Number* x, const Number*,
+                         const Number*, Index /*m*/, const Number* g, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    out_->z = Eigen::Map<const Eigen::VectorXd>(x, nz_);
+    Eigen::VectorXd gl(ng_), gu(ng_);
+    problem_->GetConstraintBounds(&gl, &gu);
+    double viol = 0;
+    for (int i = 0; i < ng_; ++i) viol = std::max({viol, gl[i] - g[i], g[i] - gu[i]});
+    out_->max_constraint_violation = viol;
+    out_->solved = true;
+  }
+
+ private:
+  bool Update(const Number* x) {
+    const Eigen::Map<const Eigen::VectorXd> z(x, nz_);
+    if (have_ && z == z_) return ok_;
+    z_ = z;
+    have_ = true;
+    ok_ = problem_->Evaluate(z_, &contacts_, &g_, &dg_);
+    return ok_;
+  }
+  MarginProblem* problem_;
+  MarginSettings settings_;
+  Eigen::VectorXd z0_, w_, z_, g_;
+  Eigen::MatrixXd dg_;
+  std::vector<ContactJet> contacts_;
+  bool have_ = false, ok_ = false;
+  int nz_ = 0, ng_ = 0;
   MarginSolution* out_;
   std::chrono::steady_clock::time_point deadline_;
 };
@@ -207,26 +363,25 @@ std::mutex& MumpsMutex() {
 
 bool IpoptBackend::is_available() { return true; }
 
-MarginSolution IpoptBackend::Solve(MarginProblem* problem, const MarginSettings& settings,
-                                   const Eigen::VectorXd& z0) {
-  if (problem == nullptr) throw std::invalid_argument("IpoptBackend::Solve: problem is null");
-  if (z0.size() != problem->num_params()) {
-    throw std::invalid_argument("IpoptBackend::Solve: z0 has size " + std::to_string(z0.size()) +
-                                ", expected num_params " + std::to_string(problem->num_params()));
-  }
-  MarginSolution out;
-  out.z = z0;
+namespace {
+
+// Runs one TNLP with the project's Ipopt settings; fills out->details.
+void RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const MarginSettings& settings,
+              MarginSolution* out) {
   try {
-    Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new MarginTnlp(problem, settings, z0, &out);
-    // No console journal at all: the library never prints.
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false, false);
+    // No console journal unless debugging: the library never prints.
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(settings.print_level > 0, false);
     Ipopt::SmartPtr<Ipopt::OptionsList> opts = app->Options();
-    opts->SetIntegerValue("print_level", 0);
+    opts->SetIntegerValue("print_level", settings.print_level);
     opts->SetStringValue("sb", "yes");
     opts->SetIntegerValue("max_iter", settings.max_iterations);
     opts->SetNumericValue("tol", settings.tolerance);
     opts->SetNumericValue("constr_viol_tol", settings.constraint_tolerance);
-    opts->SetNumericValue("acceptable_tol", 1e-4);
+    // Stop at an acceptable point early: the acceptance check, not Ipopt's KKT error, decides.
+    opts->SetNumericValue("acceptable_tol", 1e-2);
+    opts->SetIntegerValue("acceptable_iter", 3);
+    opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
     opts->SetStringValue("mu_strategy", "adaptive");
     opts->SetNumericValue("bound_push", 1e-6);
     opts->SetNumericValue("bound_frac", 1e-6);
@@ -235,25 +390,56 @@ MarginSolution IpoptBackend::Solve(MarginProblem* problem, const MarginSettings&
     const std::string no_file = "trigrasp-no-ipopt-options-file.opt.none";
     std::lock_guard<std::mutex> lock(MumpsMutex());
     Ipopt::ApplicationReturnStatus status = app->Initialize(no_file);
-    if (status == Ipopt::Solve_Succeeded) {
-      status = app->OptimizeTNLP(tnlp);
-    }
-    out.details.application_status = static_cast<int>(status);
-    out.details.status_name = StatusName(status);
+    if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(tnlp);
+    out->details.application_status = static_cast<int>(status);
+    out->details.status_name = StatusName(status);
     if (Ipopt::IsValid(app->Statistics())) {
-      out.details.iterations = app->Statistics()->IterationCount();
+      out->details.iterations = app->Statistics()->IterationCount();
     }
   } catch (const std::exception& e) {
-    out.solved = false;
-    out.details.status_name = "NonIpopt_Exception_Thrown";
-    out.details.application_status = static_cast<int>(Ipopt::NonIpopt_Exception_Thrown);
-    out.details.message = e.what();
+    out->solved = false;
+    out->details.status_name = "NonIpopt_Exception_Thrown";
+    out->details.application_status = static_cast<int>(Ipopt::NonIpopt_Exception_Thrown);
+    out->details.message = e.what();
   } catch (const Ipopt::IpoptException& e) {
-    out.solved = false;
-    out.details.status_name = "Unrecoverable_Exception";
-    out.details.application_status = static_cast<int>(Ipopt::Unrecoverable_Exception);
-    out.details.message = e.Message();
+    out->solved = false;
+    out->details.status_name = "Unrecoverable_Exception";
+    out->details.application_status = static_cast<int>(Ipopt::Unrecoverable_Exception);
+    out->details.message = e.Message();
   }
+}
+
+void CheckStart(MarginProblem* problem, const Eigen::VectorXd& z0, const char* who) {
+  if (problem == nullptr) throw std::invalid_argument(std::string(who) + ": problem is null");
+  if (z0.size() != problem->num_params()) {
+    throw std::invalid_argument(std::string(who) + ": z0 has size " + std::to_string(z0.size()) +
+                                ", expected num_params " + std::to_string(problem->num_params()));
+  }
+}
+
+}  // namespace
+
+MarginSolution IpoptBackend::Solve(MarginProblem* problem, const MarginSettings& settings,
+                                   const Eigen::VectorXd& z0) {
+  CheckStart(problem, z0, "IpoptBackend::Solve");
+  MarginSolution out;
+  out.z = z0;
+  RunIpopt(new MarginTnlp(problem, settings, z0, &out), settings, &out);
+  return out;
+}
+
+MarginSolution IpoptBackend::SolveFeasibility(MarginProblem* problem,
+                                              const MarginSettings& settings,
+                                              const Eigen::VectorXd& z0,
+                                              const Eigen::VectorXd& scale) {
+  CheckStart(problem, z0, "IpoptBackend::SolveFeasibility");
+  if (scale.size() != z0.size() || !(scale.array() > 0).all()) {
+    throw std::invalid_argument(
+        "IpoptBackend::SolveFeasibility: scale must be positive, size of z0");
+  }
+  MarginSolution out;
+  out.z = z0;
+  RunIpopt(new FeasibilityTnlp(problem, settings, z0, scale, &out), settings, &out);
   return out;
 }
 

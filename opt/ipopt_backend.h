@@ -23,8 +23,8 @@ struct IpoptBackendDetails {
 struct MarginSolution {
   bool solved = false;     ///< Ipopt returned a point (any status that produced an iterate).
   Eigen::VectorXd z;       ///< Final parameters.
-  Eigen::VectorXd lambda;  ///< Final convex weights (N).
-  double t = 0;            ///< Final ray parameter (the solver's value, never reported as J).
+  Eigen::VectorXd lambda;  ///< Final λ (ray parameter) or μ (gauge), N entries.
+  double t = 0;  ///< Final t = s/d (1/Σμ for the gauge form); the solver's value, never reported.
   double max_constraint_violation = 0;  ///< Largest violation of the side constraints g at z.
   IpoptBackendDetails details;
 };
@@ -36,11 +36,19 @@ class IpoptBackend {
   /// Always true in this build (Ipopt is a required dependency).
   static bool is_available();
 
-  /// Maximises t from z0 (λ = 1/N, t = 0 is feasible for the ray rows whatever z0 is).
+  /// Maximises the margin from z0 with λ = 1/N and t = t_min (the ray rows then hold up to
+  /// t_min·|P|, whatever z0 is).
   /// Catches every Ipopt failure and reports it in details.
   /// @throws std::invalid_argument when z0 has the wrong size.
   static MarginSolution Solve(MarginProblem* problem, const MarginSettings& settings,
                               const Eigen::VectorXd& z0);
+
+  /// Feasibility restoration: the z nearest to z0 in the scaled norm |(z − z0)/scale| that
+  /// satisfies the problem's side constraints g (no margin rows). Hessian: the objective's exact
+  /// diagonal (constraint curvature not formed). `t` and `lambda` of the result are unset.
+  /// @throws std::invalid_argument on a size mismatch or a non-positive scale.
+  static MarginSolution SolveFeasibility(MarginProblem* problem, const MarginSettings& settings,
+                                         const Eigen::VectorXd& z0, const Eigen::VectorXd& scale);
 };
 
 }  // namespace trigrasp::opt

@@ -1,7 +1,9 @@
 #include "opt/margin_nlp.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "opt/internal/margin_core.h"
@@ -20,6 +22,8 @@ MarginCore::MarginCore(MarginProblem* problem, const MarginSettings& settings)
     throw std::invalid_argument("MarginCore: problem sizes (num_params, num_contacts, cone_edges)");
   }
   nw_ = nc_ * m_;
+  gauge_ = settings.formulation == MarginFormulation::kGauge;
+  coef_.setZero(nw_);
   x_cache_.assign(num_variables(), 0.0);
   contacts_.resize(nc_);
   for (ContactJet& c : contacts_) {
@@ -43,7 +47,7 @@ bool MarginCore::Update(const double* x) {
   cache_valid_ = true;
   z_ = Eigen::Map<const Eigen::VectorXd>(x, nz_);
   lambda_ = Eigen::Map<const Eigen::VectorXd>(x + nz_, nw_);
-  t_ = x[nz_ + nw_];
+  t_ = gauge_ ? 0.0 : x[nz_ + nw_];
   cache_ok_ = problem_->Evaluate(z_, &contacts_, &g_, &dg_dz_);
   if (!cache_ok_) return false;
   dP_dz_.setZero();
@@ -59,17 +63,41 @@ bool MarginCore::Update(const double* x) {
     }
   }
   dP_dz_ /= nw_;
+  // The ray rows are Σ_k c_k w_k = 0 with
+  //   ray parameter: c_k = λ_k − (1 − t)/N   (Σ λ_k w_k = P + t (O − P)),
+  //   gauge:         c_k = μ_k + (1 − Σμ)/N  (Σ μ_k (w_k − P) = O − P).
+  const double base = gauge_ ? (1.0 - lambda_.sum()) / nw_ : -(1.0 - t_) / nw_;
+  coef_ = lambda_.array() + base;
   return true;
 }
 
+double MarginCore::Objective() const {
+  if (gauge_) return lambda_.sum();  // φ = Σ μ = d/s = 1/t
+  return settings_.log_objective ? -std::log(std::max(t_, 1e-300)) : -t_;
+}
+
+double MarginCore::margin_t() const {
+  if (!gauge_) return t_;
+  const double phi = lambda_.sum();
+  return phi > 0 ? 1.0 / phi : std::numeric_limits<double>::infinity();
+}
+
+void MarginCore::ObjectiveGradient(double* grad) const {
+  const int n = num_variables();
+  std::fill(grad, grad + n, 0.0);
+  if (gauge_) {
+    for (int k = 0; k < nw_; ++k) grad[nz_ + k] = 1.0;
+  } else {
+    grad[n - 1] = settings_.log_objective ? -1.0 / t_ : -1.0;
+  }
+}
+
 void MarginCore::Constraints(double* g) const {
-  // Σ_k (λ_k − (1 − t)/N) w_k = Σ λ_k w_k − (1 − t) P.
-  const double base = (1.0 - t_) / nw_;
-  Eigen::Matrix<double, 6, 1> ray = Eigen::Matrix<double, 6, 1>::Zero();
-  for (int k = 0; k < nw_; ++k) ray += (lambda_[k] - base) * w_.col(k);
+  Eigen::Matrix<double, 6, 1> ray = w_ * coef_;
   for (int i = 0; i < 6; ++i) g[i] = ray[i];
-  g[6] = lambda_.sum();
-  for (int i = 0; i < ng_; ++i) g[7 + i] = g_[i];
+  int r = 6;
+  if (!gauge_) g[r++] = lambda_.sum();
+  for (int i = 0; i < ng_; ++i) g[r + i] = g_[i];
 }
 
 void MarginCore::JacobianStructure(int* rows, int* cols) const {
@@ -81,33 +109,38 @@ void MarginCore::JacobianStructure(int* rows, int* cols) const {
       cols[e] = j;
     }
   }
-  for (int k = 0; k < nw_; ++k, ++e) {
-    rows[e] = 6;
-    cols[e] = nz_ + k;
+  int r = 6;
+  if (!gauge_) {
+    for (int k = 0; k < nw_; ++k, ++e) {
+      rows[e] = r;
+      cols[e] = nz_ + k;
+    }
+    ++r;
   }
   for (int i = 0; i < ng_; ++i) {
     for (int j = 0; j < nz_; ++j, ++e) {
-      rows[e] = 7 + i;
+      rows[e] = r + i;
       cols[e] = j;
     }
   }
 }
 
 void MarginCore::JacobianValues(double* values) const {
-  const double base = (1.0 - t_) / nw_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> d_dz =
       Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nz_);
-  for (int k = 0; k < nw_; ++k) d_dz += (lambda_[k] - base) * dw_dz_[k];
-  Eigen::Matrix<double, 6, 1> P = w_.rowwise().mean();
+  for (int k = 0; k < nw_; ++k) d_dz += coef_[k] * dw_dz_[k];
+  const Eigen::Matrix<double, 6, 1> P = w_.rowwise().mean();
   const int n = num_variables();
   int e = 0;
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < nz_; ++j) values[e + j] = d_dz(i, j);
-    for (int k = 0; k < nw_; ++k) values[e + nz_ + k] = w_(i, k);
-    values[e + nz_ + nw_] = P[i];  // d/dt of (t/N) Σ w_k
+    for (int k = 0; k < nw_; ++k) values[e + nz_ + k] = gauge_ ? w_(i, k) - P[i] : w_(i, k);
+    if (!gauge_) values[e + nz_ + nw_] = P[i];  // d/dt of (t/N) Σ w_k
     e += n;
   }
-  for (int k = 0; k < nw_; ++k, ++e) values[e] = 1.0;
+  if (!gauge_) {
+    for (int k = 0; k < nw_; ++k, ++e) values[e] = 1.0;
+  }
   for (int i = 0; i < ng_; ++i) {
     for (int j = 0; j < nz_; ++j, ++e) values[e] = dg_dz_(i, j);
   }
@@ -125,23 +158,35 @@ void MarginCore::HessianStructure(int* rows, int* cols) const {
       cols[e] = j;
     }
   }
-  for (int j = 0; j < nz_; ++j, ++e) {
-    rows[e] = nz_ + nw_;
-    cols[e] = j;
+  if (!gauge_) {
+    for (int j = 0; j < nz_; ++j, ++e) {
+      rows[e] = nz_ + nw_;
+      cols[e] = j;
+    }
+    rows[e] = cols[e] = nz_ + nw_;
+  } else {
+    for (int k = 0; k < nw_; ++k, ++e) rows[e] = cols[e] = nz_ + k;
   }
 }
 
-void MarginCore::HessianValues(const double* y, double* values) const {
+void MarginCore::HessianValues(double sigma, const double* y, double* values) const {
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> y_ray(y);
   int e = 0;
   for (int j = 0; j < nz_; ++j, ++e) values[e] = settings_.proximal_weight;
-  // ∂²(yᵀ G)/∂λ_k ∂z = yᵀ ∂w_k/∂z ; ∂²(yᵀ G)/∂t ∂z = yᵀ ∂P/∂z.
+  // ray parameter: ∂²(yᵀG)/∂λ_k∂z = yᵀ ∂w_k/∂z, ∂²(yᵀG)/∂t∂z = yᵀ ∂P/∂z;
+  // gauge:         ∂²(yᵀG)/∂μ_k∂z = yᵀ (∂w_k/∂z − ∂P/∂z).
+  const Eigen::RowVectorXd row_t = y_ray.transpose() * dP_dz_;
   for (int k = 0; k < nw_; ++k) {
-    const Eigen::RowVectorXd row = y_ray.transpose() * dw_dz_[k];
+    Eigen::RowVectorXd row = y_ray.transpose() * dw_dz_[k];
+    if (gauge_) row -= row_t;
     for (int j = 0; j < nz_; ++j, ++e) values[e] = row[j];
   }
-  const Eigen::RowVectorXd row_t = y_ray.transpose() * dP_dz_;
-  for (int j = 0; j < nz_; ++j, ++e) values[e] = row_t[j];
+  if (!gauge_) {
+    for (int j = 0; j < nz_; ++j, ++e) values[e] = row_t[j];
+    values[e] = settings_.log_objective ? sigma / (t_ * t_) : 0.0;
+  } else {
+    for (int k = 0; k < nw_; ++k, ++e) values[e] = settings_.proximal_weight_mu;
+  }
 }
 
 }  // namespace internal

@@ -1,11 +1,12 @@
 #pragma once
-// The ray-shooting margin NLP (design.md, "The Ipopt NLP"), independent of any solver:
-//   variables  x = (z, λ ∈ R^N, t),  z = the problem's own parameters (θ, wrist pose, joints, ...)
-//   maximise   t,  0 ≤ t ≤ t_max
-//   subject to Σ_k λ_k w_k(z) = P(z) + t (O − P(z)),  Σ_k λ_k = 1,  λ ≥ 0,
-//              g_lower ≤ g(z) ≤ g_upper  (reachability, collision, ... supplied by the problem),
-// where w_k are the contact wrench points of contract §2 and P is their mean. At a solution
-// t = s/d of contract §3 for the contacts at z: force closure ⇔ t > 1 and J = t − 1.
+// The ray-shooting margin NLP (design.md, "The Ipopt NLP"), independent of any solver. With z the
+// problem's own parameters (wrist pose, joints, ...), w_k(z) the contact wrench points of
+// contract §2 and P their mean, either
+//   ray parameter (design.md): x = (z, λ, t), maximise log t (or t), t_min ≤ t ≤ t_max,
+//              Σ_k λ_k w_k = P + t (O − P),  Σ_k λ_k = 1,  λ ≥ 0;
+//   gauge:     x = (z, μ), minimise φ = Σ_k μ_k,  Σ_k μ_k (w_k − P) = O − P,  μ ≥ 0;
+// plus g_lower ≤ g(z) ≤ g_upper (reachability, collision, ... supplied by the problem). At a
+// solution t = 1/φ = s/d of contract §3 for the contacts at z: force closure ⇔ t > 1, J = t − 1.
 
 #include <Eigen/Core>
 #include <string>
@@ -44,29 +45,51 @@ class MarginProblem {
                         Eigen::VectorXd* g, Eigen::MatrixXd* dg_dz) = 0;
 };
 
+/// How the ray-shooting LP enters the NLP (both give t = s/d of contract §3 at a solution).
+enum class MarginFormulation {
+  /// design.md: variables (λ, t), Σ λ_k w_k = P + t (O − P), Σλ = 1, λ ≥ 0, maximise log t.
+  kRayParameter,
+  /// The gauge form (μ = λ/t): Σ μ_k (w_k − P) = O − P, μ ≥ 0, minimise φ = Σμ = 1/t.
+  /// No t and no simplex row; φ stays finite as P → O; μ + ε·1 stays feasible (Σ(w_k − P) = 0),
+  /// which gives a strictly interior warm start.
+  kGauge,
+};
+
 /// Settings of the margin NLP.
 struct MarginSettings {
+  MarginFormulation formulation = MarginFormulation::kGauge;
   internal::WrenchSettings wrench;  ///< Contact model, c and ρ.
-  double t_max = 100.0;             ///< Cap on t (t = s/d → ∞ as P → O); J ≤ t_max − 1.
+  /// Maximise log t (same argmax as t, J and J_normalized; its curvature σ/t² enters the
+  /// Hessian and damps the pull of very large t) instead of t itself.
+  bool log_objective = true;
+  double t_min = 1e-3;  ///< Lower bound of t (log t needs t > 0).
+  /// Start from the ray-shooting solution at z0 (t0 by bisection on NNLS feasibility, start
+  /// t = 0.9 t0 with λ = 0.9 λ(t0) + 0.1/N, strictly inside the simplex) instead of t = t_min,
+  /// λ = 1/N.
+  bool warm_start_lp = true;
+  double t_max = 100.0;  ///< Cap on t (t = s/d → ∞ as P → O); J ≤ t_max − 1.
   /// Added to the z–z block of the Lagrangian Hessian (whose exact second derivatives of the
   /// contact map and of the kinematics are not formed: a Gauss–Newton-type Hessian that keeps the
   /// exact λ–z and t–z cross terms of the bilinear ray constraint). Units of 1/z².
   double proximal_weight = 1e-3;
+  /// Gauge form: added to the μ–μ diagonal (the exact one is zero), a damping of μ steps.
+  double proximal_weight_mu = 1e-2;
   int max_iterations = 40;             ///< Ipopt max_iter.
   double tolerance = 1e-7;             ///< Ipopt tol.
   double constraint_tolerance = 1e-7;  ///< Ipopt constr_viol_tol (metres for reach rows).
   double time_limit_s = 1.0;           ///< Wall-clock budget, checked every iteration.
+  int print_level = 0;                 ///< Ipopt print_level; > 0 only for debugging (prints).
 };
 
 /// Values of the NLP functions at x = (z, λ, t), for derivative checks and diagnostics.
 struct MarginEvaluation {
-  Eigen::VectorXd constraints;  ///< (6 + 1 + num_constraints).
-  Eigen::MatrixXd jacobian;     ///< (6 + 1 + num_constraints) × (num_params + N + 1), dense.
+  Eigen::VectorXd constraints;  ///< 6 (+1) + num_constraints.
+  Eigen::MatrixXd jacobian;     ///< rows × (num_params + N (+1)), dense.
 };
 
-/// Evaluates the constraint vector [ray (6); Σλ − 1... as Σλ (1); g] and its dense Jacobian at
-/// x = (z, λ, t), exactly as the Ipopt backend does. Returns false when the problem cannot be
-/// evaluated at z.
+/// Evaluates the constraint vector [ray rows (6); Σλ (1, ray-parameter form only); g] and its
+/// dense Jacobian at x = (z, λ, t) (ray parameter) or x = (z, μ) (gauge), exactly as the Ipopt
+/// backend does. Returns false when the problem cannot be evaluated at z.
 bool EvaluateMarginNlp(MarginProblem* problem, const MarginSettings& settings,
                        const Eigen::VectorXd& x, MarginEvaluation* out);
 

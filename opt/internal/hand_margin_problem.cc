@@ -1,7 +1,10 @@
 #include "opt/internal/hand_margin_problem.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace trigrasp::opt::internal {
 namespace {
@@ -13,6 +16,24 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 }
 
 }  // namespace
+
+Eigen::Matrix3Xd FarthestPointSubsample(const Eigen::Matrix3Xd& points, int count) {
+  const int n = static_cast<int>(points.cols());
+  if (n <= count) return points;
+  Eigen::Matrix3Xd out(3, count);
+  std::vector<double> d2(n, std::numeric_limits<double>::infinity());
+  int next = 0;  // deterministic start: the first point
+  for (int k = 0; k < count; ++k) {
+    out.col(k) = points.col(next);
+    int far = 0;
+    for (int i = 0; i < n; ++i) {
+      d2[i] = std::min(d2[i], (points.col(i) - out.col(k)).squaredNorm());
+      if (d2[i] > d2[far]) far = i;
+    }
+    next = far;
+  }
+  return out;
+}
 
 Eigen::Matrix3d So3LeftJacobian(const Eigen::Vector3d& phi) {
   const double th = phi.norm();
@@ -39,23 +60,20 @@ HandMarginProblem::HandMarginProblem(const meshes::ObjectModel& object,
       X_OH0_(X_OH0),
       settings_(settings),
       nd_(hand.num_dofs()),
-      data_(hand),
-      self_(hand, /*include_palm=*/false, self_cutoff_m_) {
+      data_(hand) {
   if (pads_.size() < 2) throw std::invalid_argument("HandMarginProblem: pads needs >= 2 entries");
-  link_row_.assign(hand.num_links(), -1);
   for (int l = 0; l < hand.num_links(); ++l) {
-    if (!hand.link(l).hull.empty()) {
-      link_row_[l] = static_cast<int>(hull_links_.size());
-      hull_links_.push_back(l);
-    }
+    const kinematics::LinkHull& hull = hand.link(l).hull;
+    if (hull.empty()) continue;
+    hull_links_.push_back(l);
+    const Eigen::Matrix3Xd& all = hull.samples.cols() > 0 ? hull.samples : hull.vertices;
+    points_L_.push_back(FarthestPointSubsample(all, settings_.collision_points_per_link));
   }
-  if (settings_.self_collision) pairs_ = self_.pairs();
-  distances_.reserve(hand.num_links() + pairs_.size());
 }
 
 int HandMarginProblem::num_constraints() const {
   const int nl = static_cast<int>(hull_links_.size());
-  return 2 * num_contacts() + nl + (settings_.table ? nl : 0) + static_cast<int>(pairs_.size());
+  return 2 * num_contacts() + nl + (settings_.table ? nl : 0);
 }
 
 void HandMarginProblem::GetBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const {
@@ -81,7 +99,7 @@ void HandMarginProblem::GetConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd
   for (int i = 0; i < nc; ++i) (*lo)[nc + i] = std::cos(settings_.max_pad_angle_rad);
   const int nl = static_cast<int>(hull_links_.size());
   for (int i = 0; i < nl; ++i) (*lo)[2 * nc + i] = -settings_.penetration_allowance_m;
-  // table and self rows: ≥ 0 (already).
+  // table rows: ≥ 0 (already).
 }
 
 Eigen::VectorXd HandMarginProblem::ParamsFromPose(const Eigen::Isometry3d& X_OH,
@@ -148,50 +166,54 @@ bool HandMarginProblem::Evaluate(const Eigen::VectorXd& z, std::vector<ContactJe
     dg_dz->row(nc + i) = c.nhat_OC.transpose() * dnpad_dz + pad_.nhat_OP.transpose() * c.dn_dz;
   }
 
-  // Link distance rows: value and (ξ, q) gradient with the witness held on the link.
+  // Link rows: the witness point's distance, differentiated with the witness held on the link.
   const int nl = static_cast<int>(hull_links_.size());
-  kinematics::DofGradient d_dq;
-  Eigen::Matrix<double, 1, 6> d_dxi;
-  auto put_row = [&](int row, const kinematics::LinkDistance& d) {
-    (*g)[row] = d.distance;
-    kinematics::ObjectDistanceGradient(hand_, data_, X_OH, d, &d_dq, &d_dxi);
-    dg_dz->block(row, 0, 1, 3) = d_dxi.leftCols<3>();
-    dg_dz->block(row, 3, 1, 3) = d_dxi.rightCols<3>() * Jl;
-    dg_dz->block(row, 6, 1, nd_) = d_dq;
+  auto point_row = [&](int row, int link, const Eigen::Vector3d& p_O, const Eigen::Vector3d& dir) {
+    // d p_O / dξ = [I, −[p_O − t_OH]× J_l],  d p_O / dq = R_OH · d p_H / dq.
+    const Eigen::Vector3d p_H = X_OH.inverse() * p_O;
+    kinematics::PointJacobian(hand_, data_, link, p_H, &J_point_);
+    dg_dz->block(row, 0, 1, 3) = dir.transpose();
+    dg_dz->block(row, 3, 1, 3) = -dir.transpose() * Skew(p_O - X_OH.translation()) * Jl;
+    dg_dz->block(row, 6, 1, nd_) = dir.transpose() * X_OH.linear() * J_point_;
   };
-  kinematics::HandObjectOptions ho;
-  ho.include_palm = true;
-  kinematics::HandObjectDistances(hand_, data_, X_OH, object_, ho, &distances_);
   int row0 = 2 * nc;
-  for (int i = 0; i < nl; ++i) (*g)[row0 + i] = 1.0;  // links without an entry: far away
-  for (const kinematics::LinkDistance& d : distances_) {
-    const int r = link_row_[d.link];
-    if (r >= 0) put_row(row0 + r, d);
+  for (int i = 0; i < nl; ++i) {
+    const int l = hull_links_[i];
+    const kinematics::LinkHull& hull = hand_.link(l).hull;
+    const Eigen::Isometry3d X_OL = X_OH * data_.X_HL[l];
+    const Eigen::Vector3d c_O = X_OL * hull.center;
+    const meshes::SignedDistanceResult sc = object_.SignedDistance(c_O);
+    if (sc.distance - hull.radius > settings_.collision_cutoff_m) {
+      // Culled: the sphere bound sd(centre) − radius (a lower bound of the link's distance).
+      (*g)[row0 + i] = sc.distance - hull.radius;
+      point_row(row0 + i, l, c_O, sc.gradient);
+      continue;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d best_p = c_O, best_dir = sc.gradient;
+    const Eigen::Matrix3Xd& pts = points_L_[i];
+    for (int s = 0; s < pts.cols(); ++s) {
+      const Eigen::Vector3d p_O = X_OL * Eigen::Vector3d(pts.col(s));
+      const meshes::SignedDistanceResult sd = object_.SignedDistance(p_O);
+      if (sd.distance < best) {
+        best = sd.distance;
+        best_p = p_O;
+        best_dir = sd.gradient;
+      }
+    }
+    (*g)[row0 + i] = best;
+    point_row(row0 + i, l, best_p, best_dir);
   }
   row0 += nl;
   if (settings_.table) {
-    kinematics::HandTableDistances(hand_, data_, X_OH, settings_.z_table, &distances_);
-    for (int i = 0; i < nl; ++i) (*g)[row0 + i] = 1.0;
-    for (const kinematics::LinkDistance& d : distances_) {
-      const int r = link_row_[d.link];
-      if (r >= 0) put_row(row0 + r, d);
-    }
-    row0 += nl;
-  }
-  if (!pairs_.empty()) {
-    for (size_t i = 0; i < pairs_.size(); ++i) (*g)[row0 + i] = self_cutoff_m_;
-    self_.Distances(data_, &distances_);
-    for (const kinematics::LinkDistance& d : distances_) {
-      for (size_t i = 0; i < pairs_.size(); ++i) {
-        const auto& p = pairs_[i];
-        if ((p.first == d.link && p.second == d.other_link) ||
-            (p.second == d.link && p.first == d.other_link)) {
-          (*g)[row0 + i] = d.distance;
-          kinematics::SelfDistanceGradient(hand_, data_, d, &d_dq);
-          dg_dz->block(row0 + i, 6, 1, nd_) = d_dq;
-          break;
-        }
-      }
+    for (int i = 0; i < nl; ++i) {
+      const int l = hull_links_[i];
+      const Eigen::Isometry3d X_OL = X_OH * data_.X_HL[l];
+      const Eigen::Matrix3Xd v_O = X_OL * hand_.link(l).hull.vertices;
+      Eigen::Index k = 0;
+      const double z_min = v_O.row(2).minCoeff(&k);
+      (*g)[row0 + i] = z_min - settings_.z_table;
+      point_row(row0 + i, l, v_O.col(k), Eigen::Vector3d::UnitZ());
     }
   }
   return true;

@@ -7,19 +7,20 @@
 // inward surface normal at the pad's nearest surface point). Side constraints g(z):
 //   reach      sd(p_i) = 0                              (pad on the surface), one per pad;
 //   facing     nhat_pad_i · n_i ≥ cos(max_pad_angle)    (the pad pushes, not its edge);
-//   collision  sd(link) ≥ −penetration_allowance        every link with a hull;
-//   table      height(link) ≥ 0 above z_table           with a table;
-//   self       dist(link_a, link_b) ≥ 0                 every link pair the checker watches.
-// Derivatives: pad Jacobians from kinematics (analytic), the rotation-vector chain through the
-// SO(3) left Jacobian, distance gradients from kinematics (witness point fixed); the curvature
-// term dn/dp = −∇²sd(p) by central differences of the object's signed-distance gradient.
+//   collision  min_s sd(s) ≥ −penetration_allowance      every link with a hull, s over a
+//              farthest-point subsample of the hull's sample points (links whose bounding sphere
+//              is clear of the object by more than collision_cutoff_m use the sphere bound);
+//   table      min_v z(v) − z_table ≥ 0                 with a table, v over the hull vertices.
+// Derivatives: pad and point Jacobians from kinematics (analytic), the rotation-vector chain
+// through the SO(3) left Jacobian, distance rows with the witness point held fixed (the usual
+// first-order distance derivative); the curvature term dn/dp = −∇²sd(p) by central differences
+// of the object's signed-distance gradient.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <vector>
 
 #include "kinematics/forward_kinematics.h"
-#include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
@@ -33,7 +34,8 @@ struct HandProblemSettings {
   double max_pad_angle_rad = 0.9;           ///< Facing rows: angle between pad and contact normals.
   bool table = false;                       ///< Add the table rows.
   double z_table = 0;                       ///< Table plane height (object frame).
-  bool self_collision = true;               ///< Add the finger-vs-finger rows.
+  int collision_points_per_link = 48;       ///< Subsample size of each link's hull samples.
+  double collision_cutoff_m = 0.01;         ///< Sphere clearance above which a link is culled.
   double wrist_translation_bound_m = 0.08;  ///< |ξ_t| bound per axis around X_OH0.
   double wrist_rotation_bound_rad = 1.2;    ///< |ξ_r| bound per axis around X_OH0.
   double curvature_step_m = 1e-5;           ///< Central-difference step of ∇²sd.
@@ -74,14 +76,14 @@ class HandMarginProblem : public MarginProblem {
   HandProblemSettings settings_;
   int nd_;
   std::vector<int> hull_links_;             // links with a hull, in link order
-  std::vector<int> link_row_;               // link index -> position in hull_links_ or -1
-  std::vector<std::pair<int, int>> pairs_;  // self-collision pairs
-  double self_cutoff_m_ = 0.01;
+  std::vector<Eigen::Matrix3Xd> points_L_;  // collision subsample per hull link (link frame)
   kinematics::HandData data_;
-  kinematics::SelfCollisionChecker self_;
-  std::vector<kinematics::LinkDistance> distances_;
+  kinematics::DofJacobian J_point_;
   kinematics::PadInObject pad_;
 };
+
+/// `count` points of `points` chosen by farthest-point sampling from the first (all if fewer).
+Eigen::Matrix3Xd FarthestPointSubsample(const Eigen::Matrix3Xd& points, int count);
 
 /// SO(3) left Jacobian J_l(φ): d(Exp(φ) R0)/dφ_i = [J_l(φ) e_i]× Exp(φ) R0.
 Eigen::Matrix3d So3LeftJacobian(const Eigen::Vector3d& phi);

@@ -15,12 +15,16 @@ class MarginCore {
 
   int num_params() const { return nz_; }
   int num_wrenches() const { return nw_; }
-  int num_variables() const { return nz_ + nw_ + 1; }
-  int num_constraints() const { return 7 + ng_; }
+  bool gauge() const { return gauge_; }
+  /// z, then λ (or μ), then t for the ray-parameter formulation.
+  int num_variables() const { return nz_ + nw_ + (gauge_ ? 0 : 1); }
+  /// 6 ray rows, the Σλ = 1 row (ray-parameter formulation), then the problem's rows.
+  int num_constraints() const { return 6 + (gauge_ ? 0 : 1) + ng_; }
+  int first_problem_row() const { return 6 + (gauge_ ? 0 : 1); }
   /// Nonzeros of the constraint Jacobian in the order of JacobianStructure/JacobianValues.
-  int jacobian_nonzeros() const { return 6 * num_variables() + nw_ + ng_ * nz_; }
-  /// Nonzeros of the lower-triangular Lagrangian Hessian (z diagonal, λ–z, t–z).
-  int hessian_nonzeros() const { return nz_ + nw_ * nz_ + nz_; }
+  int jacobian_nonzeros() const { return 6 * num_variables() + (gauge_ ? 0 : nw_) + ng_ * nz_; }
+  /// Nonzeros of the lower-triangular Lagrangian Hessian (z diagonal, λ–z, and t–z, t–t).
+  int hessian_nonzeros() const { return nz_ + nw_ * nz_ + (gauge_ ? nw_ : nz_ + 1); }
 
   /// Evaluates the problem at x (num_variables) unless x equals the cached point.
   /// Returns false when the problem cannot be evaluated there.
@@ -30,11 +34,19 @@ class MarginCore {
   void JacobianStructure(int* rows, int* cols) const;
   void JacobianValues(double* values) const;
   void HessianStructure(int* rows, int* cols) const;
-  /// Lower-triangular values for multipliers y (num_constraints) of the constraints; the
-  /// objective (−t) is linear.
-  void HessianValues(const double* y, double* values) const;
+  /// Objective: Σμ (gauge), −log t or −t (ray parameter).
+  double Objective() const;
+  /// Objective gradient (num_variables).
+  void ObjectiveGradient(double* grad) const;
+  /// t = s/d at the current point: t, or 1/Σμ.
+  double margin_t() const;
+  /// Lower-triangular Lagrangian Hessian for objective factor σ and constraint multipliers y
+  /// (num_constraints); the last entry is the (t, t) term σ/t² of −log t.
+  void HessianValues(double sigma, const double* y, double* values) const;
 
   MarginProblem* problem() const { return problem_; }
+  /// Wrench points (6 × N) at the last Update.
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches() const { return w_; }
 
  private:
   MarginProblem* problem_;
@@ -50,6 +62,8 @@ class MarginCore {
   Eigen::Matrix<double, 6, Eigen::Dynamic> dP_dz_;               // 6 × nz
   Eigen::VectorXd z_, lambda_;
   double t_ = 0;
+  bool gauge_ = false;
+  Eigen::VectorXd coef_;  // c_k of the ray rows Σ c_k w_k = 0
   Eigen::VectorXd g_;
   Eigen::MatrixXd dg_dz_;
 };

@@ -102,17 +102,21 @@ TEST(WrenchJetTest, DerivativesMatchCentralDifferences) {
   }
 }
 
-TEST(MarginNlpTest, JacobianMatchesCentralDifferences) {
+class MarginFormulationTest : public ::testing::TestWithParam<MarginFormulation> {};
+
+TEST_P(MarginFormulationTest, JacobianMatchesCentralDifferences) {
   SphereProblem problem(3, 0.05, Eigen::Vector3d(0.01, -0.02, 0.03));
-  const MarginSettings settings = SphereSettings();
-  const int nz = 6, nw = 24, n = nz + nw + 1;
+  MarginSettings settings = SphereSettings();
+  settings.formulation = GetParam();
+  const bool gauge = GetParam() == MarginFormulation::kGauge;
+  const int nz = 6, nw = 24, n = nz + nw + (gauge ? 0 : 1);
   Eigen::VectorXd x(n);
   x.head(nz) << 0.9, 0.1, 1.7, 2.0, 1.2, 4.1;
   for (int k = 0; k < nw; ++k) x[nz + k] = 0.5 * (1.0 + std::sin(1.3 * k)) / nw;
-  x[n - 1] = 0.7;
+  if (!gauge) x[n - 1] = 0.7;
   MarginEvaluation at, plus, minus;
   ASSERT_TRUE(EvaluateMarginNlp(&problem, settings, x, &at));
-  ASSERT_EQ(at.constraints.size(), 8);
+  ASSERT_EQ(at.constraints.size(), gauge ? 7 : 8);
   ASSERT_EQ(at.jacobian.cols(), n);
   const double h = 1e-6;
   for (int j = 0; j < n; ++j) {
@@ -128,9 +132,10 @@ TEST(MarginNlpTest, JacobianMatchesCentralDifferences) {
   }
 }
 
-TEST(MarginNlpTest, IpoptRaisesMarginFromAPoorStart) {
+TEST_P(MarginFormulationTest, IpoptRaisesMarginFromAPoorStart) {
   SphereProblem problem(3, 0.05, Eigen::Vector3d(0.01, -0.02, 0.03));
   MarginSettings settings = SphereSettings();
+  settings.formulation = GetParam();
   settings.time_limit_s = 5.0;
   settings.max_iterations = 200;
   // Three contacts bunched on one side of the sphere: not force closure.
@@ -145,10 +150,19 @@ TEST(MarginNlpTest, IpoptRaisesMarginFromAPoorStart) {
   EXPECT_GT(sol.t, 1.0);
   // Side constraint θ_0 ≥ 0.2 holds to the constraint tolerance.
   EXPECT_GE(sol.z[0], 0.2 - 1e-6);
-  // λ on the simplex.
-  EXPECT_NEAR(sol.lambda.sum(), 1.0, 1e-6);
+  // λ on the simplex (ray parameter), or μ ≥ 0 with Σμ = 1/t (gauge).
+  if (GetParam() == MarginFormulation::kRayParameter) {
+    EXPECT_NEAR(sol.lambda.sum(), 1.0, 1e-6);
+  } else {
+    // t = 1/φ exactly (φ may reach 0: three contacts can centre P on O, J = +∞).
+    EXPECT_NEAR(1.0 / sol.t, sol.lambda.sum(), 1e-12);
+  }
   EXPECT_GE(sol.lambda.minCoeff(), -1e-8);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothForms, MarginFormulationTest,
+                         ::testing::Values(MarginFormulation::kRayParameter,
+                                           MarginFormulation::kGauge));
 
 TEST(MarginNlpTest, WrongStartSizeThrows) {
   SphereProblem problem(3, 0.05, Eigen::Vector3d::Zero());

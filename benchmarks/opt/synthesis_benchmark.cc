@@ -1,0 +1,204 @@
+// Issue-6 targets: the optimiser (opt::BestGrasp) against the paper's random planner on the four
+// primitives, the cup, the flask and the 24 bundled YCB scans; barrett8, μ = 0.5, one thread.
+//
+//   opt_synthesis_benchmark                      Google Benchmark timings of BestGrasp per object
+//   opt_synthesis_benchmark --table [--filter S] the comparison table (markdown) instead:
+//     per object: optimiser status, time, J; the random planner with the same wall time (it keeps
+//     sampling until the time is up, j_threshold = ∞) and the random planner run to its own end
+//     (defaults: first accepted grasp with J ≥ 0.1) with the time it needed.
+//   opt_synthesis_benchmark --compare-nlopt [--filter S]  θ stage with BOBYQA, COBYLA, SBPLX, SLSQP
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "opt/synthesis.h"
+#include "taxonomy/random_planner.h"
+
+namespace {
+
+using namespace trigrasp;
+
+std::vector<std::string> Objects() {
+  std::vector<std::string> objects = {
+      "sphere:0.04", "box:0.05,0.05,0.12", "cylinder:0.035,0.14", "cone:0.045,0.02,0.14", "cup",
+      "flask"};
+  const char* ycb[] = {
+      "002_master_chef_can", "003_cracker_box",   "004_sugar_box",    "005_tomato_soup_can",
+      "006_mustard_bottle",  "007_tuna_fish_can", "009_gelatin_box",  "011_banana",
+      "013_apple",           "017_orange",        "019_pitcher_base", "021_bleach_cleanser",
+      "022_windex_bottle",   "024_bowl",          "025_mug",          "035_power_drill",
+      "036_wood_block",      "037_scissors",      "040_large_marker", "048_hammer",
+      "054_softball",        "056_tennis_ball",   "058_golf_ball",    "061_foam_brick"};
+  for (const char* name : ycb) {
+    objects.push_back(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/" + name + ".obj");
+  }
+  return objects;
+}
+
+std::string ShortName(const std::string& spec) {
+  const size_t slash = spec.find_last_of('/');
+  std::string s = slash == std::string::npos ? spec : spec.substr(slash + 1);
+  if (s.size() > 4 && s.substr(s.size() - 4) == ".obj") s.resize(s.size() - 4);
+  return s;
+}
+
+const kinematics::HandModel& Hand() {
+  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  return hand;
+}
+
+double Ms(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Non-inlined wrapper so the optimiser cannot drop the call.
+__attribute__((noinline)) opt::SynthesisResult Plan(const meshes::ObjectModel& o) {
+  return opt::BestGrasp(o, Hand(), opt::SynthesisOptions{});
+}
+
+void BM_BestGrasp(benchmark::State& state, const std::string& spec) {
+  const meshes::ObjectModel object = meshes::LoadObject(spec);
+  double J = 0;
+  int accepted = 0;
+  for (auto _ : state) {
+    const opt::SynthesisResult r = Plan(object);
+    accepted = r.is_success();
+    J = r.plan.grasp ? r.plan.grasp->quality.J : -1;
+    benchmark::DoNotOptimize(J);
+  }
+  state.counters["accepted"] = accepted;
+  state.counters["J"] = J;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return 0;
+  const double idx = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = static_cast<size_t>(std::ceil(idx));
+  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
+}
+
+int Table(const std::string& filter) {
+  std::printf(
+      "| object | opt status | opt ms | opt J | random J (same time) | random J (own end) | random "
+      "ms | J ratio | speed-up |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> times, ratios, speedups;
+  int prim_ok = 0, prim_n = 0, ycb_ok = 0, ycb_n = 0;
+  for (const std::string& spec : Objects()) {
+    if (!filter.empty() && spec.find(filter) == std::string::npos) continue;
+    const meshes::ObjectModel object = meshes::LoadObject(spec);
+    const meshes::Primitive prim = taxonomy::VirtualPrimitive(object);
+    auto t0 = std::chrono::steady_clock::now();
+    const opt::SynthesisResult r = Plan(object);
+    const double t_opt = Ms(t0);
+    const double J_opt = r.plan.grasp ? r.plan.grasp->quality.J : 0.0;
+    times.push_back(t_opt);
+    const bool is_ycb = spec.find("/ycb/") != std::string::npos;
+    (is_ycb ? ycb_n : prim_n)++;
+    if (r.is_success()) (is_ycb ? ycb_ok : prim_ok)++;
+    // Random planner, same wall time, keeps the best accepted grasp until the time is up.
+    taxonomy::RandomPlannerOptions ro;
+    ro.time_limit_ms = t_opt;
+    ro.j_threshold = std::numeric_limits<double>::infinity();
+    ro.max_rounds = 1000000;
+    const taxonomy::PlanResult same = taxonomy::PlanRandom(object, prim, Hand(), ro);
+    const double J_same = same.grasp ? same.grasp->quality.J : 0.0;
+    // Random planner to its own end (defaults).
+    taxonomy::RandomPlannerOptions rd;
+    t0 = std::chrono::steady_clock::now();
+    const taxonomy::PlanResult own = taxonomy::PlanRandom(object, prim, Hand(), rd);
+    const double t_rand = Ms(t0);
+    const double J_own = own.grasp ? own.grasp->quality.J : 0.0;
+    const double ratio = J_same > 0 ? J_opt / J_same : (J_opt > 0 ? INFINITY : NAN);
+    // The optimiser "reaches" random's final J when its own J is at least that; its time to do
+    // so is at most its total time, so t_rand / t_opt is a lower bound of the speed-up.
+    const double speedup = (own.grasp && J_opt >= J_own) ? t_rand / t_opt : 0.0;
+    if (std::isfinite(ratio) || std::isinf(ratio)) ratios.push_back(ratio);
+    if (own.grasp) speedups.push_back(speedup);
+    std::printf("| %s | %s | %.1f | %.3f | %.3f | %.3f | %.1f | %.2f | %.1f |\n",
+                ShortName(spec).c_str(),
+                std::string(taxonomy::PlanStatusName(r.plan.status)).c_str(), t_opt, J_opt, J_same,
+                J_own, t_rand, ratio, speedup);
+    std::fflush(stdout);
+  }
+  std::printf(
+      "\naccepted: primitives+procedural %d/%d, YCB %d/%d; time per query median %.1f ms, "
+      "p95 %.1f ms; median J ratio (equal time) %.2f; median speed-up to random's final J "
+      "%.1fx (0 = not reached)\n",
+      prim_ok, prim_n, ycb_ok, ycb_n, Percentile(times, 0.5), Percentile(times, 0.95),
+      Percentile(ratios, 0.5), Percentile(speedups, 0.5));
+  return 0;
+}
+
+// θ stage only: which NLopt algorithm gives the best J_normalized per evaluation and time.
+int CompareNlopt(const std::string& filter) {
+  const opt::NloptAlgorithm algorithms[] = {
+      opt::NloptAlgorithm::kBobyqa, opt::NloptAlgorithm::kCobyla, opt::NloptAlgorithm::kSbplx,
+      opt::NloptAlgorithm::kSlsqp};
+  std::printf(
+      "| object | algorithm | best J_normalized | screened | evaluations | θ-stage ms "
+      "|\n|---|---|---|---|---|---|\n");
+  std::vector<std::vector<double>> gains(4), ms(4);
+  for (const std::string& spec : Objects()) {
+    if (!filter.empty() && spec.find(filter) == std::string::npos) continue;
+    const meshes::ObjectModel object = meshes::LoadObject(spec);
+    for (int a = 0; a < 4; ++a) {
+      opt::SynthesisOptions o;
+      o.nlopt_algorithm = algorithms[a];
+      o.run_ipopt_stage = false;
+      o.hand_stage_seeds = 1;
+      const opt::SynthesisResult r = opt::BestGrasp(object, Hand(), o);
+      double best = -2, screened = -2;
+      for (const opt::SeedOutcome& s : r.seeds) {
+        best = std::max(best, s.nlopt_J_normalized);
+        screened = std::max(screened, s.screened_J_normalized);
+      }
+      gains[a].push_back(best - screened);
+      ms[a].push_back(r.summary.nlopt_stage_ms);
+      std::printf("| %s | %s | %.4f | %.4f | %ld | %.2f |\n", ShortName(spec).c_str(),
+                  std::string(opt::NloptAlgorithmName(algorithms[a])).c_str(), best, screened,
+                  r.summary.quality_evaluations, r.summary.nlopt_stage_ms);
+    }
+  }
+  for (int a = 0; a < 4; ++a) {
+    std::printf("%s: median gain over screening %.4f, median θ-stage %.2f ms\n",
+                std::string(opt::NloptAlgorithmName(algorithms[a])).c_str(),
+                Percentile(gains[a], 0.5), Percentile(ms[a], 0.5));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string filter;
+  bool table = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--table") == 0) table = true;
+    if (std::strcmp(argv[i], "--filter") == 0 && i + 1 < argc) filter = argv[++i];
+  }
+  if (table) return Table(filter);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--compare-nlopt") == 0) return CompareNlopt(filter);
+  }
+  for (const std::string& spec : Objects()) {
+    benchmark::RegisterBenchmark(("BM_BestGrasp/" + ShortName(spec)).c_str(), BM_BestGrasp, spec)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,474 @@
+#include "opt/synthesis.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_data.h"
+#include "kinematics/inverse_kinematics.h"
+#include "opt/internal/hand_margin_problem.h"
+#include "quality/grasp_quality.h"
+#include "quality/ray_shooting.h"
+#include "taxonomy/preform.h"
+#include "taxonomy/random_planner.h"
+#include "taxonomy/realize.h"
+
+namespace trigrasp::opt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using taxonomy::PreformContacts;
+using taxonomy::PreformStatus;
+using taxonomy::PreformVector;
+
+// J_normalized given to θ whose rays miss the object (below every real value, ≥ −1).
+constexpr double kRayFailureValue = -2.0;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Wall-clock and evaluation budget of one query.
+struct Budget {
+  Clock::time_point start;
+  Clock::time_point deadline;
+  long max_evaluations = 0;  // 0 = unlimited
+  long evaluations = 0;
+  bool time_hit = false;
+  bool evaluation_hit = false;
+  bool TimeLeft() {
+    if (Clock::now() >= deadline) time_hit = true;
+    return !time_hit;
+  }
+  bool EvaluationsLeft() {
+    if (max_evaluations > 0 && evaluations >= max_evaluations) evaluation_hit = true;
+    return !evaluation_hit;
+  }
+  double RemainingSeconds() const {
+    return std::chrono::duration<double>(deadline - Clock::now()).count();
+  }
+};
+
+// J_normalized of a preform's contacts at θ, with its gradient for SLSQP.
+class ThetaObjective {
+ public:
+  ThetaObjective(const meshes::ObjectModel& object, const taxonomy::Preform& preform,
+                 const quality::QualityOptions& qopt, const quality::WrenchFrame& frame,
+                 quality::RayShootingWorkspace* ws, Budget* budget)
+      : object_(object), preform_(preform), qopt_(qopt), frame_(frame), ws_(ws), budget_(budget) {}
+
+  double Value(const PreformVector& theta, Eigen::VectorXd* grad) {
+    ++budget_->evaluations;
+    const PreformStatus st = preform_.ComputeContacts(object_, theta, &contacts_);
+    const int np = preform_.num_params();
+    if (grad != nullptr) grad->setZero(np);
+    if (st != PreformStatus::kOk) return kRayFailureValue;
+    const int n = contacts_.count;
+    for (int i = 0; i < n; ++i) cs_[i] = contacts_.contacts[i].contact;
+    const quality::RayShootingResult r =
+        quality::RayShoot(cs_.data(), n, qopt_, frame_, ws_, grad != nullptr);
+    if (grad != nullptr && r.status == quality::RayShootingStatus::kSolved) {
+      // dJn/dθ = Σ_i ∂Jn/∂p_i dp_i/dθ + ∂Jn/∂n_i dn_i/dθ: dp/dθ from the preform (hit held on
+      // its triangle's plane), dn/dθ by central differences of the smooth normals.
+      preform_.ContactPointJacobians(theta, contacts_, &dp_);
+      const PreformVector lo = preform_.lower(), hi = preform_.upper();
+      std::array<Eigen::Matrix<double, 3, taxonomy::kMaxPreformParams>, 4> dn;
+      for (int j = 0; j < np; ++j) {
+        const double h = std::max(1e-7, 1e-6 * (hi[j] - lo[j]));
+        PreformVector tp = theta, tm = theta;
+        tp[j] += h;
+        tm[j] -= h;
+        const bool ok_p = preform_.ComputeContacts(object_, tp, &fd_p_) == PreformStatus::kOk;
+        const bool ok_m = preform_.ComputeContacts(object_, tm, &fd_m_) == PreformStatus::kOk;
+        for (int i = 0; i < n; ++i) {
+          const Eigen::Vector3d n0 = contacts_.contacts[i].contact.nhat_OC;
+          const Eigen::Vector3d np_ = ok_p ? fd_p_.contacts[i].contact.nhat_OC : n0;
+          const Eigen::Vector3d nm_ = ok_m ? fd_m_.contacts[i].contact.nhat_OC : n0;
+          const double span = (ok_p ? h : 0.0) + (ok_m ? h : 0.0);
+          dn[i].col(j) = span > 0 ? Eigen::Vector3d((np_ - nm_) / span) : Eigen::Vector3d::Zero();
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Matrix<double, 6, 1> g = r.dJn_dcontact.col(i);
+        for (int j = 0; j < np; ++j) {
+          (*grad)[j] += g.head<3>().dot(dp_[i].col(j)) + g.tail<3>().dot(dn[i].col(j));
+        }
+      }
+    }
+    return r.J_normalized;
+  }
+
+  const PreformContacts& last_contacts() const { return contacts_; }
+
+ private:
+  const meshes::ObjectModel& object_;
+  const taxonomy::Preform& preform_;
+  quality::QualityOptions qopt_;
+  quality::WrenchFrame frame_;
+  quality::RayShootingWorkspace* ws_;
+  Budget* budget_;
+  PreformContacts contacts_, fd_p_, fd_m_;
+  std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs_;
+  std::array<taxonomy::PreformJacobian, taxonomy::kMaxPreformContacts> dp_;
+};
+
+struct Seed {
+  int preform = 0;
+  PreformVector theta;
+  double jn = kRayFailureValue;
+  int outcome = 0;  // index into result.seeds
+};
+
+// Grasp of a hand configuration whose pads touch the object: contacts are the pads' nearest
+// surface points with the inward surface normal there.
+taxonomy::PlannedGrasp GraspFromConfiguration(
+    const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+    const taxonomy::Preform& preform, const PreformVector& theta, const Eigen::Isometry3d& X_OH,
+    const Eigen::VectorXd& q, kinematics::HandData* data) {
+  taxonomy::PlannedGrasp g;
+  g.type = preform.type();
+  g.preform = preform.Describe(theta);
+  g.X_OH = X_OH;
+  g.q = q;
+  kinematics::ForwardKinematics(hand, q, data, kinematics::FkLevel::kPoses);
+  for (int i = 0; i < preform.num_contacts(); ++i) {
+    const kinematics::PadId pad = preform.pad(i);
+    const Eigen::Vector3d p_O = X_OH * data->pads[static_cast<int>(pad)].p_HP;
+    const meshes::SignedDistanceResult sd = object.SignedDistance(p_O);
+    taxonomy::GraspContact c;
+    c.pad = pad;
+    c.finger = std::string(kinematics::PadFinger(pad));
+    c.link = hand.pad(pad).link_name;
+    c.p_OC = sd.closest_point;
+    c.nhat_OC = -sd.gradient.normalized();
+    g.contacts.push_back(c);
+  }
+  return g;
+}
+
+}  // namespace
+
+bool SynthesisOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& msg) {
+    if (error != nullptr) *error = msg;
+    return false;
+  };
+  if (!(friction >= 0) || !std::isfinite(friction))
+    return fail("friction: must be finite and >= 0");
+  if (cone_edges < 3 || cone_edges > 64) return fail("cone_edges: must be in 3..64");
+  if (!(time_limit_ms >= 0) || !std::isfinite(time_limit_ms)) {
+    return fail("time_limit_ms: must be finite and >= 0 (0 = no limit)");
+  }
+  if (max_evaluations < 0) return fail("max_evaluations: must be >= 0 (0 = unlimited)");
+  if (!(max_reach_error_m > 0)) return fail("max_reach_error_m: must be > 0");
+  if (!(max_surface_distance_m > 0)) return fail("max_surface_distance_m: must be > 0");
+  if (!(max_penetration_m >= 0)) return fail("max_penetration_m: must be >= 0");
+  if (screening_samples < 0) return fail("screening_samples: must be >= 0");
+  if (nlopt_seeds < 0) return fail("nlopt_seeds: must be >= 0");
+  if (nlopt_evaluations_per_seed < 1) return fail("nlopt_evaluations_per_seed: must be >= 1");
+  if (hand_stage_seeds < 1) return fail("hand_stage_seeds: must be >= 1");
+  if (ipopt_max_iterations < 1) return fail("ipopt_max_iterations: must be >= 1");
+  if (!(ipopt_penetration_allowance_m >= 0)) {
+    return fail("ipopt_penetration_allowance_m: must be >= 0");
+  }
+  return true;
+}
+
+std::string SynthesisSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "time " << time_ms << " ms (θ stage " << nlopt_stage_ms << ", hand stage " << hand_stage_ms
+    << "), " << quality_evaluations << " quality evaluations, " << seeds_total << " seeds ("
+    << seeds_optimized << " optimised), " << nlopt_evaluations << " NLopt evaluations, "
+    << ipopt_solves << " Ipopt solves (" << ipopt_iterations << " iterations), " << ik_iterations
+    << " IK iterations" << (time_limit_hit ? ", time limit hit" : "")
+    << (evaluation_limit_hit ? ", evaluation limit hit" : "");
+  return s.str();
+}
+
+SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                          const SynthesisOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("SynthesisOptions::" + error);
+  SynthesisResult result;
+  Budget budget;
+  budget.start = Clock::now();
+  // No limit (0): a deadline a day away.
+  const double limit_ms = options.time_limit_ms > 0 ? options.time_limit_ms : 86400e3;
+  budget.deadline = budget.start + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double, std::milli>(limit_ms));
+  budget.max_evaluations = options.max_evaluations;
+  auto finish = [&](taxonomy::PlanStatus status, std::string message) {
+    result.plan.status = status;
+    result.plan.message = std::move(message);
+    result.summary.time_ms = MsSince(budget.start);
+    result.summary.quality_evaluations = budget.evaluations;
+    result.summary.time_limit_hit = budget.time_hit;
+    result.summary.evaluation_limit_hit = budget.evaluation_hit;
+    result.plan.stats.time_ms = result.summary.time_ms;
+    result.plan.stats.quality_evaluations = budget.evaluations;
+    result.plan.stats.solver_iterations = result.summary.nlopt_evaluations +
+                                          result.summary.ipopt_iterations +
+                                          result.summary.ik_iterations;
+    result.plan.stats.seeds_tried = result.summary.seeds_total;
+    return result;
+  };
+
+  // Virtual primitive and the grasp types it allows (Table 2).
+  const meshes::Primitive primitive = taxonomy::VirtualPrimitive(object);
+  std::vector<taxonomy::GraspType> types;
+  if (options.grasp_types.empty()) {
+    types = taxonomy::AllowedGraspTypes(primitive.shape);
+  } else {
+    for (taxonomy::GraspType t : options.grasp_types) {
+      if (taxonomy::IsAllowed(t, primitive.shape)) types.push_back(t);
+    }
+    if (types.empty()) {
+      return finish(taxonomy::PlanStatus::kUnreachable,
+                    "no requested grasp type is allowed for a " +
+                        meshes::PrimitiveName(primitive.shape) + " (taxonomy Table 2)");
+    }
+  }
+  const taxonomy::HandLayout layout = taxonomy::ComputeHandLayout(hand);
+  const std::vector<taxonomy::Preform> preforms = taxonomy::MakePreforms(primitive, types, layout);
+
+  quality::QualityOptions qopt;
+  qopt.friction = options.friction;
+  qopt.cone_edges = options.cone_edges;
+  quality::WrenchFrame frame;
+  frame.center = object.center();
+  frame.torque_scale = object.torque_scale();
+  quality::RayShootingWorkspace ws(taxonomy::kMaxPreformContacts, options.cone_edges);
+
+  // ---- 1. Screening: central θ plus uniform samples, per seed ----
+  // The θ stage may use at most half of the time budget; the rest is kept for the hand stage.
+  const Clock::time_point theta_deadline = budget.start + (budget.deadline - budget.start) / 2;
+  auto theta_time_left = [&]() { return Clock::now() < theta_deadline && budget.TimeLeft(); };
+  std::vector<Seed> seeds;
+  for (size_t k = 0; k < preforms.size(); ++k) {
+    const taxonomy::Preform& pf = preforms[k];
+    std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + k);
+    ThetaObjective objective(object, pf, qopt, frame, &ws, &budget);
+    Seed seed;
+    seed.preform = static_cast<int>(k);
+    SeedOutcome outcome;
+    outcome.type = pf.type();
+    outcome.variant = pf.variant();
+    const PreformVector lo = pf.lower(), hi = pf.upper();
+    for (int s = 0; s <= options.screening_samples; ++s) {
+      if (!theta_time_left() || !budget.EvaluationsLeft()) break;
+      PreformVector theta = pf.central();
+      if (s > 0) {
+        for (int j = 0; j < pf.num_params(); ++j) {
+          theta[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(rng);
+        }
+      }
+      const double v = objective.Value(theta, nullptr);
+      if (s == 0 || v > seed.jn) {
+        seed.jn = v;
+        seed.theta = theta;
+      }
+    }
+    if (seed.theta.size() == 0) seed.theta = pf.central();
+    outcome.screened_J_normalized = seed.jn;
+    outcome.nlopt_J_normalized = seed.jn;
+    outcome.preform = pf.Describe(seed.theta);
+    seed.outcome = static_cast<int>(result.seeds.size());
+    result.seeds.push_back(outcome);
+    seeds.push_back(seed);
+  }
+  result.summary.seeds_total = static_cast<int>(seeds.size());
+  std::stable_sort(seeds.begin(), seeds.end(),
+                   [](const Seed& a, const Seed& b) { return a.jn > b.jn; });
+
+  // ---- 2. NLopt stage: maximise J_normalized over θ for the best screened seeds ----
+  if (options.run_nlopt_stage) {
+    const int n_opt = std::min<int>(options.nlopt_seeds, static_cast<int>(seeds.size()));
+    for (int i = 0; i < n_opt; ++i) {
+      Seed& seed = seeds[i];
+      if (seed.jn <= kRayFailureValue) continue;
+      if (!theta_time_left() || !budget.EvaluationsLeft()) break;
+      const taxonomy::Preform& pf = preforms[seed.preform];
+      ThetaObjective objective(object, pf, qopt, frame, &ws, &budget);
+      NloptObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad, bool* stop) {
+        const double v = objective.Value(PreformVector(x), grad);
+        if (!theta_time_left() || !budget.EvaluationsLeft()) *stop = true;
+        return v;
+      };
+      NloptSettings ns;
+      ns.algorithm = options.nlopt_algorithm;
+      ns.max_evaluations = options.nlopt_evaluations_per_seed;
+      Eigen::VectorXd x = seed.theta;
+      const NloptBackendDetails d = NloptBackend::Maximize(f, Eigen::VectorXd(pf.lower()),
+                                                           Eigen::VectorXd(pf.upper()), ns, &x);
+      result.nlopt_details.push_back(d);
+      result.summary.nlopt_evaluations += d.evaluations;
+      ++result.summary.seeds_optimized;
+      SeedOutcome& out = result.seeds[seed.outcome];
+      out.optimized = true;
+      out.nlopt = d;
+      if (d.best_value > seed.jn) {
+        seed.jn = d.best_value;
+        seed.theta = PreformVector(x);
+      }
+      out.nlopt_J_normalized = seed.jn;
+      out.preform = pf.Describe(seed.theta);
+    }
+    std::stable_sort(seeds.begin(), seeds.end(),
+                     [](const Seed& a, const Seed& b) { return a.jn > b.jn; });
+  }
+  result.summary.nlopt_stage_ms = MsSince(budget.start);
+  const bool any_force_closure = !seeds.empty() && seeds.front().jn > 0;
+
+  // ---- 3. Hand stage: IK on the contacts, then the Ipopt margin NLP ----
+  const Clock::time_point hand_start = Clock::now();
+  kinematics::HandData data(hand);
+  taxonomy::AcceptanceOptions aopt;
+  aopt.max_reach_error_m = options.max_reach_error_m;
+  aopt.max_surface_distance_m = options.max_surface_distance_m;
+  aopt.max_penetration_m = options.max_penetration_m;
+  aopt.table = options.table;
+  aopt.z_table = object.bounds().min().z();
+  const double reserve_s = options.time_limit_ms > 0 ? 0.05e-3 * options.time_limit_ms : 0.0;
+  std::optional<taxonomy::PlannedGrasp> best;
+  std::string last_reason = "no seed reached the hand stage";
+  int hand_runs = 0;
+  for (size_t i = 0; i < seeds.size() && hand_runs < options.hand_stage_seeds; ++i) {
+    const Seed& seed = seeds[i];
+    if (seed.jn <= kRayFailureValue) break;
+    // Keep 5 % of the limit for the last checks (quality with Qhull, acceptance).
+    if (!budget.TimeLeft() || budget.RemainingSeconds() < reserve_s) break;
+    // After an accepted grasp, only a seed whose θ-stage J_normalized promises a clear gain is
+    // worth another IK + Ipopt run.
+    if (best && seed.jn <= best->quality.J_normalized + 0.02) break;
+    ++hand_runs;
+    const taxonomy::Preform& pf = preforms[seed.preform];
+    SeedOutcome& out = result.seeds[seed.outcome];
+    out.hand_stage = true;
+    PreformContacts contacts;
+    if (pf.ComputeContacts(object, seed.theta, &contacts) != PreformStatus::kOk) continue;
+    taxonomy::RealizeOptions ropt;
+    ropt.match_normals = true;  // pads facing their contacts: a collision-poor Ipopt start
+    kinematics::IkResult ik;
+    taxonomy::PlannedGrasp g0 =
+        taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
+    result.summary.ik_iterations += ik.iterations;
+    // IK polish: positions only, from the normal-matched solution (which trades position for
+    // pad orientation); the orientation stays close, the pads land on the contacts.
+    if (ik.max_residual_m > 1e-5) {
+      std::vector<kinematics::IkTarget> targets;
+      for (int c = 0; c < contacts.count; ++c) {
+        kinematics::IkTarget t;
+        t.pad = contacts.contacts[c].ray.pad;
+        t.p_O = contacts.contacts[c].contact.p_OC;
+        targets.push_back(t);
+      }
+      const kinematics::IkResult polish =
+          kinematics::SolveIk(hand, targets, g0.X_OH, g0.q, kinematics::IkOptions{}, &data);
+      result.summary.ik_iterations += polish.iterations;
+      if (polish.max_residual_m < ik.max_residual_m) {
+        g0.X_OH = polish.X_OH;
+        g0.q = polish.q;
+        ik = polish;
+      }
+    }
+    out.ik_max_residual_m = ik.max_residual_m;
+    out.ik_reachable = ik.max_residual_m <= options.max_reach_error_m;
+
+    std::vector<taxonomy::PlannedGrasp> candidates;
+    // Candidate A: the IK solution on the θ-stage contacts.
+    g0.quality = taxonomy::ReportedQuality(object, g0, qopt);
+    candidates.push_back(g0);
+    // Candidates B, C: the Ipopt stage from the IK solution — first feasibility restoration
+    // (nearest configuration meeting reach, facing, collision, table), then the margin NLP.
+    if (options.run_ipopt_stage && ik.max_residual_m < 0.05 && budget.TimeLeft()) {
+      internal::HandProblemSettings hs;
+      hs.penetration_allowance_m = options.ipopt_penetration_allowance_m;
+      hs.table = options.table;
+      hs.z_table = aopt.z_table;
+      std::vector<kinematics::PadId> pads;
+      for (int c = 0; c < pf.num_contacts(); ++c) pads.push_back(pf.pad(c));
+      internal::HandMarginProblem problem(object, hand, pads, g0.X_OH, hs);
+      MarginSettings ms;
+      ms.wrench.friction = options.friction;
+      ms.wrench.cone_edges = options.cone_edges;
+      ms.wrench.center = frame.center;
+      ms.wrench.torque_scale = frame.torque_scale;
+      ms.max_iterations = options.ipopt_max_iterations;
+      ms.tolerance = 1e-5;  // a feasible, locally optimal point is all the acceptance check needs
+      const Eigen::VectorXd q0 = g0.q.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
+      Eigen::VectorXd z = problem.ParamsFromPose(g0.X_OH, q0);
+      Eigen::VectorXd scale(z.size());
+      scale.head<3>().setConstant(0.01);          // m
+      scale.tail(z.size() - 3).setConstant(0.1);  // rad
+      auto run = [&](bool feasibility) {
+        ms.time_limit_s = std::max(0.0, budget.RemainingSeconds() - reserve_s);
+        const MarginSolution sol = feasibility
+                                       ? IpoptBackend::SolveFeasibility(&problem, ms, z, scale)
+                                       : IpoptBackend::Solve(&problem, ms, z);
+        ++result.summary.ipopt_solves;
+        result.summary.ipopt_iterations += sol.details.iterations;
+        result.ipopt_details.push_back(sol.details);
+        out.ipopt_run = true;
+        out.ipopt = sol.details;
+        if (!sol.solved || !sol.z.allFinite()) return false;
+        taxonomy::PlannedGrasp g = GraspFromConfiguration(
+            object, hand, pf, seed.theta, problem.WristPose(sol.z),
+            problem.Joints(sol.z).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()), &data);
+        g.quality = taxonomy::ReportedQuality(object, g, qopt);
+        candidates.push_back(g);
+        z = sol.z;
+        return sol.max_constraint_violation < 1e-4;
+      };
+      const bool feasible = run(true);
+      if (feasible && options.run_ipopt_margin && budget.TimeLeft()) run(false);
+    }
+    // Keep the seed's best accepted candidate.
+    std::optional<taxonomy::PlannedGrasp> seed_best;
+    std::string reason;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      taxonomy::PlannedGrasp& g = candidates[c];
+      const taxonomy::AcceptanceReport rep =
+          taxonomy::CheckAcceptance(object, hand, g, aopt, &data);
+      taxonomy::StoreAcceptanceMeasures(rep, &g);
+      if (!rep.accepted) {
+        static const char* kNames[] = {"ik: ", "; feasibility: ", "; margin: "};
+        reason += kNames[std::min<size_t>(c, 2)] + rep.reason;
+        continue;
+      }
+      if (!seed_best || g.quality.J_normalized > seed_best->quality.J_normalized) seed_best = g;
+    }
+    if (seed_best) {
+      out.accepted = true;
+      out.final_J = seed_best->quality.J;
+      out.reason = "accepted";
+      if (!best || seed_best->quality.J_normalized > best->quality.J_normalized) best = seed_best;
+    } else {
+      out.reason = reason;
+      last_reason = reason;
+    }
+  }
+  result.summary.hand_stage_ms = MsSince(hand_start);
+
+  if (best) {
+    result.plan.grasp = best;
+    std::ostringstream msg;
+    msg << taxonomy::GraspTypeName(best->type) << " grasp, J = " << best->quality.J;
+    return finish(taxonomy::PlanStatus::kSuccess, msg.str());
+  }
+  if (budget.time_hit)
+    return finish(taxonomy::PlanStatus::kTimeLimit,
+                  "time limit reached before any grasp was accepted");
+  if (!any_force_closure) {
+    return finish(taxonomy::PlanStatus::kNoForceClosure, "no force-closure contact set found");
+  }
+  return finish(taxonomy::PlanStatus::kUnreachable, "no grasp passed acceptance: " + last_reason);
+}
+
+}  // namespace trigrasp::opt

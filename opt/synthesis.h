@@ -1,0 +1,139 @@
+#pragma once
+/// @file
+/// Optimisation-based grasp synthesis (issue 6): BestGrasp(object, hand, options).
+///
+/// Per taxonomy seed (grasp type × preform variant of the object's virtual primitive):
+///  1. screening — J_normalized at the preform's central θ and at a few uniform samples;
+///  2. NLopt stage — the best seeds maximise J_normalized over θ (contacts by ray casting,
+///     quality::RayShoot), derivative-free (BOBYQA by default) or SLSQP with gradients;
+///  3. hand stage — inverse kinematics puts the pads on the stage-2 contacts (wrist pose and
+///     joints, pad normals matched), then Ipopt restores feasibility over (ξ, q): reach (pads on
+///     the surface), facing, collision (object, table) rows, joint limits as bounds; optionally
+///     the Ipopt margin NLP maximises t = s/d over (ξ, q, μ) under the same rows
+///     (opt/margin_nlp.h, opt/internal/hand_margin_problem.h);
+///  4. the reported grasp's quality is recomputed from its final contacts with
+///     quality::EvaluateGraspQuality, and the grasp must pass taxonomy::CheckAcceptance.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "opt/ipopt_backend.h"
+#include "opt/nlopt_backend.h"
+#include "taxonomy/grasp.h"
+#include "taxonomy/grasp_type.h"
+
+namespace trigrasp::opt {
+
+/// Options of BestGrasp. Defaults are the ones the issue-6 targets were measured with.
+struct SynthesisOptions {
+  // ---- Quality (contract §2-3) ----
+  double friction = 0.5;  ///< Coulomb μ ≥ 0.
+  int cone_edges = 8;     ///< Linearised cone edges m ≥ 3.
+  // ---- Request ----
+  /// Grasp types to try; empty = all the taxonomy allows for the object's primitive. A type the
+  /// primitive does not allow makes the plan `unreachable` (it is a valid request, not an error).
+  std::vector<taxonomy::GraspType> grasp_types;
+  /// Wall-clock budget [ms], 0 = no limit. The θ stage uses at most half of it; no new work
+  /// starts once it is used up, and Ipopt checks it every iteration.
+  double time_limit_ms = 0;
+  /// Budget of quality evaluations (ray-shooting calls); 0 = unlimited.
+  long max_evaluations = 0;
+  std::uint64_t seed = 1;  ///< Random stream (multi-starts); same seed, same answer.
+  /// The object rests on the plane z = min z of its bounds; the hand may not go below it.
+  bool table = false;
+  // ---- Acceptance (issue 6) ----
+  double max_reach_error_m = 1e-3;       ///< Pads within this of their contacts.
+  double max_surface_distance_m = 5e-4;  ///< Contacts within this of the surface.
+  double max_penetration_m = 1e-3;       ///< No link deeper than this in the object.
+  // ---- Stages ----
+  bool run_nlopt_stage = true;  ///< Off: the screened θ go to the hand stage directly.
+  /// Ipopt feasibility restoration after IK: the configuration nearest the IK solution that
+  /// meets reach (pads on the surface), facing, collision and table rows. Off: IK only.
+  bool run_ipopt_stage = true;
+  /// Then the Ipopt margin NLP (gauge form) from the feasible point. Off by default: measured on
+  /// the primitives it did not raise J from the feasible point within 25 iterations (see the
+  /// issue-6 note); the grasp it returns is used only when it is accepted and better.
+  bool run_ipopt_margin = false;
+  NloptAlgorithm nlopt_algorithm = NloptAlgorithm::kBobyqa;
+  int screening_samples = 3;            ///< Uniform θ samples per seed besides the central θ.
+  int nlopt_seeds = 4;                  ///< Seeds (best screened) the NLopt stage optimises.
+  int nlopt_evaluations_per_seed = 40;  ///< NLopt max_eval per seed.
+  int hand_stage_seeds = 3;             ///< At most this many seeds go through IK + Ipopt.
+  int ipopt_max_iterations = 25;        ///< Ipopt max_iter per solve.
+  /// Collision allowance δ of the Ipopt rows (below max_penetration_m to leave a margin).
+  double ipopt_penetration_allowance_m = 5e-4;
+  /// Checks every field; on failure writes "field: problem" into *error.
+  bool IsValid(std::string* error) const;
+};
+
+/// What happened to one taxonomy seed.
+struct SeedOutcome {
+  taxonomy::GraspType type = taxonomy::GraspType::kSpherical;
+  int variant = 0;
+  std::vector<std::pair<std::string, double>> preform;  ///< θ after the NLopt stage (described).
+  double screened_J_normalized = -1;  ///< Best J_normalized of the screening samples.
+  bool optimized = false;             ///< Went through the NLopt stage.
+  double nlopt_J_normalized = -1;     ///< After the NLopt stage (= screened if not optimized).
+  NloptBackendDetails nlopt;          ///< Raw NLopt outcome (when optimized).
+  bool hand_stage = false;            ///< Went through IK (+ Ipopt).
+  bool ik_reachable = false;          ///< IK put every pad within max_reach_error_m.
+  double ik_max_residual_m = 0;
+  bool ipopt_run = false;
+  IpoptBackendDetails ipopt;  ///< Raw Ipopt outcome (when ipopt_run).
+  double final_J = -1;        ///< Quality library J of the seed's best grasp (hand stage).
+  bool accepted = false;      ///< The seed produced an accepted grasp.
+  std::string reason;         ///< Why not accepted (or which stage won).
+};
+
+/// Summary counters (Ceres-style).
+struct SynthesisSummary {
+  double time_ms = 0;
+  double nlopt_stage_ms = 0;     ///< Screening + NLopt.
+  double hand_stage_ms = 0;      ///< IK + Ipopt + acceptance.
+  long quality_evaluations = 0;  ///< quality::RayShoot calls (screening + NLopt + checks).
+  long nlopt_evaluations = 0;
+  long ipopt_iterations = 0;
+  long ik_iterations = 0;
+  int seeds_total = 0;      ///< Seeds (type × variant) screened.
+  int seeds_optimized = 0;  ///< Seeds through the NLopt stage.
+  int ipopt_solves = 0;
+  bool time_limit_hit = false;
+  bool evaluation_limit_hit = false;
+  std::string BriefReport() const;
+};
+
+/// Result of BestGrasp.
+struct SynthesisResult {
+  taxonomy::PlanResult plan;       ///< Status, best grasp, contract §7 stats.
+  std::vector<SeedOutcome> seeds;  ///< Every seed screened, in screening order.
+  SynthesisSummary summary;
+  std::vector<NloptBackendDetails> nlopt_details;  ///< Every NLopt run, in order.
+  std::vector<IpoptBackendDetails> ipopt_details;  ///< Every Ipopt solve, in order.
+  [[nodiscard]] bool is_success() const { return plan.status == taxonomy::PlanStatus::kSuccess; }
+  /// Raw return codes of a backend: get_backend_details<IpoptBackend>() or <NloptBackend>().
+  template <typename Backend>
+  const auto& get_backend_details() const;
+};
+
+template <>
+inline const auto& SynthesisResult::get_backend_details<IpoptBackend>() const {
+  return ipopt_details;
+}
+template <>
+inline const auto& SynthesisResult::get_backend_details<NloptBackend>() const {
+  return nlopt_details;
+}
+
+/// @brief The best grasp of `object` for `hand` (issue 6).
+///
+/// Thread-safe: no shared mutable state (Ipopt solves are serialised by IpoptBackend because
+/// MUMPS is not re-entrant; answers do not depend on the interleaving). Deterministic per seed
+/// when the time limit does not bind.
+/// @throws std::invalid_argument naming the field when options are invalid.
+SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                          const SynthesisOptions& options);
+
+}  // namespace trigrasp::opt

@@ -1,0 +1,324 @@
+// Tests of opt::BestGrasp (issue 6) and of the hand-level NLP it solves. Every accepted grasp is
+// re-checked through code paths independent of the planner: forward kinematics of the returned
+// joints, the object's signed distance on every hull sample of every link, and the quality
+// library on the returned contacts.
+
+#include "opt/synthesis.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "opt/internal/hand_margin_problem.h"
+#include "opt/margin_nlp.h"
+#include "quality/grasp_quality.h"
+#include "taxonomy/grasp.h"
+#include "taxonomy/preform.h"
+#include "taxonomy/random_planner.h"
+#include "taxonomy/realize.h"
+
+namespace trigrasp::opt {
+namespace {
+
+const kinematics::HandModel& Barrett8() {
+  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  return hand;
+}
+
+// Primitives sized like the paper's objects (a few centimetres, within the hand's span).
+const std::vector<std::string>& PrimitiveSpecs() {
+  static const std::vector<std::string> specs = {"sphere:0.04", "box:0.05,0.05,0.12",
+                                                 "cylinder:0.035,0.14", "cone:0.045,0.02,0.14"};
+  return specs;
+}
+
+// Acceptance of issue 6, recomputed without the planner's or the taxonomy's checker.
+void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
+                                 const kinematics::HandModel& hand, const taxonomy::PlannedGrasp& g,
+                                 const SynthesisOptions& o) {
+  ASSERT_EQ(g.q.size(), hand.num_dofs());
+  // Joint limits (exactly: the planner clamps to them).
+  for (int i = 0; i < hand.num_dofs(); ++i) {
+    EXPECT_GE(g.q[i], hand.q_lower()[i]);
+    EXPECT_LE(g.q[i], hand.q_upper()[i]);
+  }
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, g.q, &data, kinematics::FkLevel::kPoses);
+  std::vector<quality::Contact> contacts;
+  for (const taxonomy::GraspContact& c : g.contacts) {
+    const Eigen::Vector3d pad = g.X_OH * data.pads[static_cast<int>(c.pad)].p_HP;
+    EXPECT_LE((pad - c.p_OC).norm(), 1e-3) << c.finger;  // pads within 1 mm
+    EXPECT_LE(std::abs(object.SignedDistance(c.p_OC).distance), 5e-4) << c.finger;  // on surface
+    EXPECT_NEAR(c.nhat_OC.norm(), 1.0, 1e-9);
+    contacts.push_back({c.p_OC, c.nhat_OC});
+  }
+  // Penetration: every hull sample of every link, not the planner's subsample.
+  double deepest = std::numeric_limits<double>::infinity();
+  for (int l = 0; l < hand.num_links(); ++l) {
+    const kinematics::LinkHull& hull = hand.link(l).hull;
+    const Eigen::Isometry3d X_OL = g.X_OH * data.X_HL[l];
+    for (int s = 0; s < hull.samples.cols(); ++s) {
+      deepest = std::min(
+          deepest, object.SignedDistance(X_OL * Eigen::Vector3d(hull.samples.col(s))).distance);
+    }
+    if (o.table) {
+      for (int v = 0; v < hull.vertices.cols(); ++v) {
+        EXPECT_GE((X_OL * Eigen::Vector3d(hull.vertices.col(v))).z(),
+                  object.bounds().min().z() - 1e-3);
+      }
+    }
+  }
+  EXPECT_GE(deepest, -1e-3);
+  // Quality library on the returned contacts: force closure, and the reported numbers.
+  quality::QualityOptions q;
+  q.friction = o.friction;
+  q.cone_edges = o.cone_edges;
+  quality::WrenchFrame f;
+  f.center = object.center();
+  f.torque_scale = object.torque_scale();
+  const quality::GraspQuality gq = quality::EvaluateGraspQuality(contacts, q, f);
+  EXPECT_TRUE(gq.force_closure);
+  EXPECT_GT(gq.J, 0.0);
+  // Same inputs, same deterministic code: equal to rounding.
+  EXPECT_NEAR(gq.J_normalized, g.quality.J_normalized, 1e-12);
+}
+
+class PrimitiveSynthesisTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PrimitiveSynthesisTest, ReturnsAnAcceptedGrasp) {
+  const meshes::ObjectModel object = meshes::LoadObject(GetParam());
+  SynthesisOptions o;
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
+  ASSERT_TRUE(r.plan.grasp.has_value());
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+  EXPECT_EQ(r.plan.stats.seeds_tried, static_cast<int>(r.seeds.size()));
+  EXPECT_GT(r.plan.stats.quality_evaluations, 0);
+  EXPECT_FALSE(r.get_backend_details<NloptBackend>().empty());
+}
+
+// The optimiser against 1,000 random preform samples of the same grasp type, each realised by
+// the same IK and judged by the same acceptance check: its J is at least the best accepted one.
+TEST_P(PrimitiveSynthesisTest, BeatsTheBestOfAThousandRandomSamples) {
+  const meshes::ObjectModel object = meshes::LoadObject(GetParam());
+  const kinematics::HandModel& hand = Barrett8();
+  SynthesisOptions o;
+  const SynthesisResult r = BestGrasp(object, hand, o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;
+  const taxonomy::GraspType type = r.plan.grasp->type;
+  const std::vector<taxonomy::Preform> preforms = taxonomy::MakePreforms(
+      taxonomy::VirtualPrimitive(object), {type}, taxonomy::ComputeHandLayout(hand));
+  ASSERT_FALSE(preforms.empty());
+  quality::QualityOptions q;
+  taxonomy::AcceptanceOptions a;
+  kinematics::HandData data(hand);
+  std::mt19937_64 rng(12345);
+  double best_random = -std::numeric_limits<double>::infinity();
+  int accepted = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const taxonomy::Preform& pf = preforms[rng() % preforms.size()];
+    taxonomy::PreformVector theta = pf.central();
+    for (int j = 0; j < pf.num_params(); ++j) {
+      theta[j] = std::uniform_real_distribution<double>(pf.lower()[j], pf.upper()[j])(rng);
+    }
+    taxonomy::PreformContacts pc;
+    if (pf.ComputeContacts(object, theta, &pc) != taxonomy::PreformStatus::kOk) continue;
+    kinematics::IkResult ik;
+    taxonomy::PlannedGrasp g = taxonomy::RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
+    g.quality = taxonomy::ReportedQuality(object, g, q);
+    if (!(g.quality.J > best_random)) continue;  // only a better one needs the full check
+    if (taxonomy::CheckAcceptance(object, hand, g, a, &data).accepted) {
+      best_random = g.quality.J;
+      ++accepted;
+    }
+  }
+  EXPECT_GE(r.plan.grasp->quality.J, best_random)
+      << "best of " << accepted << " improving accepted random samples";
+}
+
+INSTANTIATE_TEST_SUITE_P(Primitives, PrimitiveSynthesisTest, ::testing::ValuesIn(PrimitiveSpecs()));
+
+TEST(SynthesisTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
+  // A 0.5 m sphere: the fingertips cannot span it.
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.25");
+  const SynthesisResult r = BestGrasp(object, Barrett8(), SynthesisOptions{});
+  EXPECT_EQ(r.plan.status, taxonomy::PlanStatus::kUnreachable) << r.plan.message;
+  EXPECT_FALSE(r.plan.grasp.has_value());
+  // No hang: a handful of IK / Ipopt attempts (generous bound for a loaded CI machine).
+  EXPECT_LT(r.plan.stats.time_ms, 5000.0);
+}
+
+TEST(SynthesisTest, GraspTypeNotAllowedByThePrimitiveIsUnreachableImmediately) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  SynthesisOptions o;
+  o.grasp_types = {taxonomy::GraspType::kPinch};  // Table 2: a sphere allows no pinch
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  EXPECT_EQ(r.plan.status, taxonomy::PlanStatus::kUnreachable);
+  EXPECT_TRUE(r.seeds.empty());
+  EXPECT_LT(r.plan.stats.time_ms, 100.0);
+}
+
+TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
+  const meshes::ObjectModel object =
+      meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/003_cracker_box.obj");
+  for (const double limit_ms : {30.0, 120.0}) {
+    SynthesisOptions o;
+    o.time_limit_ms = limit_ms;
+    o.screening_samples = 50;  // more work than fits: the limit must bind
+    o.nlopt_seeds = 40;
+    o.nlopt_evaluations_per_seed = 200;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    const double wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // The issue's bound on the reported time.
+    EXPECT_LE(r.plan.stats.time_ms, 1.10 * limit_ms) << r.summary.BriefReport();
+    // The caller's wall clock agrees with the report (generous: CI noise between the two reads).
+    EXPECT_LE(wall_ms, r.plan.stats.time_ms + 50.0);
+  }
+}
+
+TEST(SynthesisTest, EvaluationLimitIsHonoured) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.035,0.14");
+  SynthesisOptions o;
+  o.max_evaluations = 25;
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  // The θ stage stops at the budget; the hand stage adds none (quality comes from the library).
+  EXPECT_LE(r.plan.stats.quality_evaluations, 25);
+  EXPECT_TRUE(r.summary.evaluation_limit_hit);
+}
+
+TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
+  const meshes::ObjectModel a = meshes::LoadObject("sphere:0.04");
+  const meshes::ObjectModel b = meshes::LoadObject("cylinder:0.035,0.14");
+  const SynthesisOptions o;
+  const SynthesisResult sa = BestGrasp(a, Barrett8(), o);
+  const SynthesisResult sb = BestGrasp(b, Barrett8(), o);
+  SynthesisResult ta, tb;
+  std::thread th1([&] { ta = BestGrasp(a, Barrett8(), o); });
+  std::thread th2([&] { tb = BestGrasp(b, Barrett8(), o); });
+  th1.join();
+  th2.join();
+  for (const auto& [seq, par] : {std::pair{&sa, &ta}, std::pair{&sb, &tb}}) {
+    ASSERT_EQ(seq->plan.status, par->plan.status);
+    ASSERT_EQ(seq->plan.grasp.has_value(), par->plan.grasp.has_value());
+    if (!seq->plan.grasp) continue;
+    // Bit-identical: no shared mutable state, deterministic per seed.
+    EXPECT_EQ(seq->plan.grasp->quality.J, par->plan.grasp->quality.J);
+    EXPECT_EQ(seq->plan.grasp->q, par->plan.grasp->q);
+    EXPECT_TRUE(seq->plan.grasp->X_OH.matrix() == par->plan.grasp->X_OH.matrix());
+    EXPECT_EQ(seq->plan.stats.quality_evaluations, par->plan.stats.quality_evaluations);
+  }
+}
+
+TEST(SynthesisTest, InvalidOptionsNameTheField) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  SynthesisOptions o;
+  o.friction = -0.1;
+  try {
+    BestGrasp(object, Barrett8(), o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos) << e.what();
+  }
+  o = SynthesisOptions{};
+  o.cone_edges = 2;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("cone_edges"), std::string::npos);
+}
+
+// The hand-level NLP: analytic Jacobians (pad/point Jacobians, SO(3) chain, distance rows,
+// curvature term) against central differences, at an IK configuration on a sphere and on a
+// cylinder (exact signed distance, so the rows are smooth away from witness switches).
+class HandProblemDerivativeTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HandProblemDerivativeTest, JacobiansMatchCentralDifferences) {
+  const meshes::ObjectModel object = meshes::LoadObject(GetParam());
+  const kinematics::HandModel& hand = Barrett8();
+  const std::vector<taxonomy::Preform> preforms =
+      taxonomy::MakePreforms(taxonomy::VirtualPrimitive(object), {taxonomy::GraspType::kSpherical},
+                             taxonomy::ComputeHandLayout(hand));
+  const taxonomy::Preform& pf = preforms.front();
+  taxonomy::PreformContacts pc;
+  ASSERT_EQ(pf.ComputeContacts(object, pf.central(), &pc), taxonomy::PreformStatus::kOk);
+  kinematics::HandData data(hand);
+  kinematics::IkResult ik;
+  taxonomy::RealizeOptions ro;
+  ro.match_normals = true;
+  const taxonomy::PlannedGrasp g =
+      taxonomy::RealizeGrasp(hand, pf, pf.central(), pc, ro, &data, &ik);
+  std::vector<kinematics::PadId> pads;
+  for (int i = 0; i < pf.num_contacts(); ++i) pads.push_back(pf.pad(i));
+  // Warm start X_OH0 offset from the configuration so that the SO(3) chain is exercised (ξ ≠ 0).
+  Eigen::Isometry3d X0 = g.X_OH;
+  X0.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() *
+                X0.linear();
+  X0.translation() += Eigen::Vector3d(0.003, -0.002, 0.001);
+  internal::HandProblemSettings hs;
+  hs.table = true;
+  hs.z_table = object.bounds().min().z();
+  internal::HandMarginProblem problem(object, hand, pads, X0, hs);
+  const Eigen::VectorXd z =
+      problem.ParamsFromPose(g.X_OH, g.q.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()));
+  EXPECT_GT(z.segment<3>(3).norm(), 0.1);
+  // The parametrisation reproduces the pose.
+  EXPECT_LT((problem.WristPose(z).matrix() - g.X_OH.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  MarginSettings ms;
+  ms.wrench.center = object.center();
+  ms.wrench.torque_scale = object.torque_scale();
+  const int nw = pf.num_contacts() * ms.wrench.cone_edges;
+  Eigen::VectorXd x(z.size() + nw);
+  x.head(z.size()) = z;
+  for (int k = 0; k < nw; ++k) x[z.size() + k] = 0.02 * (1.0 + std::cos(0.7 * k));
+  MarginEvaluation at, plus, minus;
+  ASSERT_TRUE(EvaluateMarginNlp(&problem, ms, x, &at));
+  const double h = 1e-7;
+  for (int j = 0; j < z.size(); ++j) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    ASSERT_TRUE(EvaluateMarginNlp(&problem, ms, xp, &plus));
+    ASSERT_TRUE(EvaluateMarginNlp(&problem, ms, xm, &minus));
+    const Eigen::VectorXd fd = (plus.constraints - minus.constraints) / (2 * h);
+    for (int i = 0; i < fd.size(); ++i) {
+      // Rows reach ~25 (torques carry 1/ρ); central differences of smooth rows are good to
+      // ~1e-7 here, the curvature term (itself a 1e-5 m central difference) to ~1e-6 relative.
+      EXPECT_NEAR(at.jacobian(i, j), fd[i], 2e-5 * std::max(1.0, std::abs(fd[i])))
+          << "row " << i << " column " << j;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ExactObjects, HandProblemDerivativeTest,
+                         ::testing::Values("sphere:0.04", "cylinder:0.035,0.14"));
+
+TEST(So3LeftJacobianTest, MatchesTheExponentialMap) {
+  const Eigen::Vector3d phi(0.3, -0.5, 0.8);
+  const Eigen::Matrix3d Jl = internal::So3LeftJacobian(phi);
+  const double h = 1e-6;
+  auto expm = [](const Eigen::Vector3d& v) {
+    return Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(i);
+    // Exp(φ + δ) Exp(φ)ᵀ ≈ Exp(J_l δ): compare the rotation vectors.
+    const Eigen::AngleAxisd d(expm(phi + e) * expm(phi).transpose());
+    const Eigen::Vector3d fd = d.angle() * d.axis() / h;
+    EXPECT_LT((fd - Jl.col(i)).norm(), 1e-6);  // O(h) truncation of the one-sided difference
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::opt

@@ -384,3 +384,21 @@ def test_bad_plan_is_a_usage_error(tmp_path):
     assert r.stdout == ""
     assert len(r.stderr.strip().splitlines()) == 1 and "box" in r.stderr
     assert not (tmp_path / "x.html").exists()
+
+
+def test_plan_html_writes_a_working_page(tmp_path):
+    # `trigrasp plan --html` (scripts/demo's path): the page of a real plan opens without error
+    # and shows the plan's status and grasp type.
+    out, html = tmp_path / "plan.json", tmp_path / "plan.html"
+    r = run([BIN, "plan", "box:0.05,0.05,0.12", "--planner", "random", "--seed", "3",
+             "--max-evaluations", "400", "--out", str(out), "--html", str(html)])
+    assert r.returncode in (0, 1), r.stderr
+    plan = json.loads(out.read_text())
+    r = chromium("file://" + str(html), str(tmp_path), ["--dump-dom"])
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert re.search(r"<title>([^<]*)</title>", r.stdout).group(1) == "trigrasp viewer: ok"
+    facts = dict(re.findall(r'<th>([^<]*)</th><td data-key="[^"]*">([^<]*)</td>', r.stdout))
+    assert facts["status"] == plan["status"]
+    if plan["grasp"] is not None:
+        assert facts["grasp type"] == plan["grasp"]["type"]
+        assert facts["contacts"] == str(len(plan["grasp"]["contacts"]))

@@ -79,7 +79,12 @@ function makePrimitive(prim) {
   const group = new THREE.Group();
   group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial(
       {color: kColors.primitive, transparent: true, opacity: 0.08, depthWrite: false})));
-  group.add(new THREE.LineSegments(new THREE.EdgesGeometry(g, 1),
+  // Outline: creases sharper than 30 degrees (box edges, cylinder/cone rims); a sphere has
+  // none, so it gets a coarse wireframe.
+  const outline = prim.primitive === 'sphere'
+      ? new THREE.WireframeGeometry(new THREE.SphereGeometry(d.radius, 12, 6))
+      : new THREE.EdgesGeometry(g, 30);
+  group.add(new THREE.LineSegments(outline,
                                    new THREE.LineBasicMaterial({color: kColors.primitive})));
   setPose(group, prim.pose);
   return group;
@@ -109,13 +114,18 @@ function makeCone(contact, length) {
   const faces = new THREE.BufferGeometry();
   faces.setAttribute('position', pos);
   faces.setIndex(idx);
+  // Drawn over everything (no depth test): cones sit between object and finger, where the
+  // finger would hide them.
   group.add(new THREE.Mesh(faces, new THREE.MeshBasicMaterial(
       {color: kColors.cone, transparent: true, opacity: 0.25, side: THREE.DoubleSide,
-       depthWrite: false})));
+       depthWrite: false, depthTest: false})));
   const wire = new THREE.BufferGeometry();
   wire.setAttribute('position', pos);
   wire.setIndex(lines);
-  group.add(new THREE.LineSegments(wire, new THREE.LineBasicMaterial({color: kColors.cone})));
+  group.add(new THREE.LineSegments(wire, new THREE.LineBasicMaterial(
+      {color: kColors.cone, depthTest: false, transparent: true})));
+  group.renderOrder = 10;
+  for (const child of group.children) child.renderOrder = 10;
   return group;
 }
 
@@ -215,7 +225,9 @@ function main() {
   const coneLayer = layer('cones');
   const dot = new THREE.SphereGeometry(0.06 * coneLength, 12, 8);
   for (const c of scene.contacts) {
-    const s = new THREE.Mesh(dot, new THREE.MeshBasicMaterial({color: kColors.contact}));
+    const s = new THREE.Mesh(dot, new THREE.MeshBasicMaterial(
+        {color: kColors.contact, depthTest: false, transparent: true}));
+    s.renderOrder = 11;
     s.position.copy(vec(c.point));
     contactLayer.add(s);
     const n = vec(c.normal).normalize();

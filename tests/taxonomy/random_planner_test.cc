@@ -176,6 +176,47 @@ TEST_F(RandomPlannerTest, BadOptionsThrowNamingTheField) {
   expect_throw(o, "max_evaluations");
 }
 
+// The acceptance check rejects each violated requirement of an accepted grasp on its own.
+TEST_F(RandomPlannerTest, AcceptanceRejectsEachViolation) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  RandomPlannerOptions o;
+  const PlanResult r = PlanRandom(object, VirtualPrimitive(object), *hand_, o);
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  kinematics::HandData data(*hand_);
+  AcceptanceOptions ao;
+  EXPECT_TRUE(CheckAcceptance(object, *hand_, *r.grasp, ao, &data).accepted);
+  // The whole hand moved 5 mm away from the object along the first contact's normal: that
+  // contact's link no longer touches it (5 mm > 1 mm).
+  PlannedGrasp away = *r.grasp;
+  away.X_OH.translation() -= 0.005 * away.contacts[0].nhat_OC;
+  const AcceptanceReport ra = CheckAcceptance(object, *hand_, away, ao, &data);
+  EXPECT_FALSE(ra.reach_ok);
+  EXPECT_GT(ra.max_reach_error_m, 1e-3);
+  EXPECT_FALSE(ra.accepted);
+  // Pushed 5 mm into the object: the contacting link penetrates (>= ~5 mm - tolerance > 1 mm).
+  PlannedGrasp into = *r.grasp;
+  into.X_OH.translation() += 0.005 * into.contacts[0].nhat_OC;
+  const AcceptanceReport ri = CheckAcceptance(object, *hand_, into, ao, &data);
+  EXPECT_FALSE(ri.penetration_ok);
+  EXPECT_GT(ri.max_penetration_m, 1e-3);
+  // A joint beyond its upper limit.
+  PlannedGrasp limits = *r.grasp;
+  limits.q[0] = hand_->q_upper()[0] + 0.1;
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, limits, ao, &data).limits_ok);
+  // Not force closure.
+  PlannedGrasp weak = *r.grasp;
+  weak.quality.force_closure = false;
+  weak.quality.J = -0.5;
+  const AcceptanceReport rw = CheckAcceptance(object, *hand_, weak, ao, &data);
+  EXPECT_FALSE(rw.accepted);
+  EXPECT_EQ(rw.reason, "not force closure");
+  // A table plane 0.5 m above the object's top: every link is below it.
+  AcceptanceOptions table = ao;
+  table.table = true;
+  table.z_table = object.bounds().max().z() + 0.5;
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, *r.grasp, table, &data).table_ok);
+}
+
 // With a table under the object, an accepted grasp keeps every link above it.
 TEST_F(RandomPlannerTest, TableKeepsHandAbove) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");

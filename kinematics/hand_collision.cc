@@ -4,6 +4,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -49,17 +50,60 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
       out->push_back(d);
       continue;
     }
+    // Groups nearest the object first (lower bound sd(centre) - radius), then prune: signed
+    // distance is 1-Lipschitz, so no sample of a group beats the best so far when its lower
+    // bound does not. Bounds for up to kMaxGroups groups live on the stack; later groups are
+    // bounded on the fly.
+    constexpr int kMaxGroups = 128;
+    const int num_groups = static_cast<int>(hull.group_radius.size());
+    std::array<double, kMaxGroups> bound;
+    std::array<int, kMaxGroups> order;
+    const int sorted = std::min(num_groups, kMaxGroups);
+    for (int g = 0; g < sorted; ++g) {
+      bound[g] = sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+      order[g] = g;
+    }
+    std::sort(order.begin(), order.begin() + sorted,
+              [&](int a, int b) { return bound[a] < bound[b]; });
     d.distance = std::numeric_limits<double>::infinity();
-    for (int s = 0; s < hull.samples.cols(); ++s) {
-      const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
-      const meshes::SignedDistanceResult r = sd(p_O);
-      if (r.distance < d.distance) {
-        d.distance = r.distance;
-        d.p_link = p_O;
-        d.p_L = hull.samples.col(s);
-        d.p_other = r.closest_point;
-        d.direction = r.gradient;
+    for (int k = 0; k < num_groups; ++k) {
+      const int g = k < sorted ? order[k] : k;
+      const double lower =
+          k < sorted ? bound[g]
+                     : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+      if (lower >= d.distance || lower > options.cutoff_m) {
+        if (sorted == num_groups) break;  // all sorted: every later group is bounded higher
+        continue;
       }
+      for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
+        const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
+        const meshes::SignedDistanceResult r = sd(p_O);
+        if (r.distance < d.distance) {
+          d.distance = r.distance;
+          d.p_link = p_O;
+          d.p_L = hull.samples.col(s);
+          d.p_other = r.closest_point;
+          d.direction = r.gradient;
+        }
+      }
+    }
+    if (!std::isfinite(d.distance)) {
+      // Every group is farther than the cutoff: report the smallest group lower bound.
+      int best = 0;
+      double best_bound = std::numeric_limits<double>::infinity();
+      for (int g = 0; g < num_groups; ++g) {
+        const double b = g < sorted
+                             ? bound[g]
+                             : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+        if (b < best_bound) best_bound = b, best = g;
+      }
+      const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
+      const meshes::SignedDistanceResult r = sd(c);
+      d.distance = best_bound;
+      d.direction = r.gradient;
+      d.p_link = c - hull.group_radius[best] * r.gradient;
+      d.p_L = X_OL.inverse() * d.p_link;
+      d.p_other = r.closest_point;
     }
     out->push_back(d);
   }

@@ -40,8 +40,10 @@ struct LinkDistance {
 
 /// Options for the hand-object query.
 struct HandObjectOptions {
-  /// Links whose bounding sphere is farther than this from the object (lower bound by the
-  /// distance of the sphere centre) are reported with that lower bound and no sample query [m].
+  /// Distances above this are not refined [m]: a link whose bounding sphere (or every sample
+  /// group, see LinkHull) is bounded farther than cutoff_m is reported with that lower bound
+  /// (> cutoff_m) instead of its exact sample minimum. Below cutoff_m results are exact minima
+  /// over the samples.
   double cutoff_m = 0.05;
   bool include_palm = true;  ///< Also check the root link.
 };

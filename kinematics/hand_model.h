@@ -69,6 +69,13 @@ struct LinkHull {
   /// Points used for distance queries against an object: hull vertices plus points spread over
   /// the hull facets (spacing about HandDescription sample_spacing), link frame (3 x S).
   Eigen::Matrix3Xd samples;
+  /// Samples are ordered in groups (cubic cells of 1.5 cm): group g holds columns
+  /// [group_begin[g], group_begin[g+1]) and lies within group_radius[g] of group_center.col(g).
+  /// Distance queries skip a whole group when the object's distance at its centre minus its
+  /// radius cannot beat the best sample so far (signed distance is 1-Lipschitz).
+  std::vector<int> group_begin;
+  Eigen::Matrix3Xd group_center;
+  Eigen::VectorXd group_radius;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< Bounding-sphere centre, link frame.
   double radius = 0;                                 ///< Bounding-sphere radius [m].
   bool empty() const { return vertices.cols() == 0; }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "kinematics/forward_kinematics.h"
@@ -174,6 +175,31 @@ void BM_HandObjectDistances(benchmark::State& state) {
                                 : "barrett8, sphere, cutoff 2 cm");
 }
 BENCHMARK(BM_HandObjectDistances)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Same against a YCB scan (16k triangles; mesh signed distance through the AABB tree), the hand
+// closed around the can's middle.
+void BM_HandObjectDistancesYcb(benchmark::State& state) {
+  const HandModel& m = Hand(0);
+  HandData d(m);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(8);
+  for (const char* j : {"bh_j12_joint", "bh_j22_joint", "bh_j32_joint"}) q[m.JointIndex(j)] = 1.0;
+  ForwardKinematics(m, q, &d);
+  const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
+                                                     "/meshes/data/ycb/005_tomato_soup_can.obj");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = can.center() - Eigen::Vector3d(0, 0, 0.13);
+  HandObjectOptions options;
+  options.cutoff_m = state.range(0) ? 1.0 : 0.02;
+  std::vector<LinkDistance> out;
+  out.reserve(m.num_links());
+  for (auto _ : state) {
+    HandObjectDistances(m, d, X, can, options, &out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetLabel(state.range(0) ? "barrett8, 005_tomato_soup_can, every link sampled"
+                                : "barrett8, 005_tomato_soup_can, cutoff 2 cm");
+}
+BENCHMARK(BM_HandObjectDistancesYcb)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_HandTableDistances(benchmark::State& state) {
   const HandModel& m = Hand(0);

@@ -109,8 +109,35 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
                                      std::lround(std::floor(p.z() / cell))};
     if (used.insert(key).second || i < verts.size()) kept.push_back(p);
   }
+  // Group the samples by 1.5 cm cells (for pruned distance queries).
+  constexpr double kGroupCell = 0.015;
+  std::map<std::array<long, 3>, std::vector<Eigen::Vector3d>> groups;
+  for (const auto& p : kept) {
+    groups[{std::lround(std::floor(p.x() / kGroupCell)),
+            std::lround(std::floor(p.y() / kGroupCell)),
+            std::lround(std::floor(p.z() / kGroupCell))}]
+        .push_back(p);
+  }
   hull.samples.resize(3, kept.size());
-  for (size_t i = 0; i < kept.size(); ++i) hull.samples.col(i) = kept[i];
+  hull.group_center.resize(3, groups.size());
+  hull.group_radius.resize(groups.size());
+  int col = 0, g = 0;
+  for (const auto& [key, pts] : groups) {
+    hull.group_begin.push_back(col);
+    Eigen::Vector3d lo = pts.front(), hi = pts.front();
+    for (const auto& p : pts) {
+      hull.samples.col(col++) = p;
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    double r = 0;
+    for (const auto& p : pts) r = std::max(r, (p - c).norm());
+    hull.group_center.col(g) = c;
+    hull.group_radius[g] = r;
+    ++g;
+  }
+  hull.group_begin.push_back(col);
 
   const Eigen::Vector3d lo = hull.vertices.rowwise().minCoeff();
   const Eigen::Vector3d hi = hull.vertices.rowwise().maxCoeff();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "kinematics/forward_kinematics.h"
@@ -139,6 +140,38 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
       const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
       const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
       EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << m.link(ld.link).name << " xi " << k;
+    }
+  }
+}
+
+// The grouped, pruned sample search returns exactly the brute-force minimum over all samples
+// (pruning uses the 1-Lipschitz bound of the signed distance), on a YCB scan for random hand
+// poses near it.
+TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
+  const HandModel m = LoadHand("barrett8");
+  const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
+                                                     "/meshes/data/ycb/005_tomato_soup_can.obj");
+  HandData d(m);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  HandObjectOptions options;
+  options.cutoff_m = 1.0;
+  std::vector<LinkDistance> out;
+  for (int t = 0; t < 4; ++t) {
+    Eigen::VectorXd q(8);
+    for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
+    ForwardKinematics(m, q, &d);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() =
+        Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()).matrix();
+    X.translation() = can.center() + 0.08 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    HandObjectDistances(m, d, X, can, options, &out);
+    for (const LinkDistance& ld : out) {
+      const Eigen::Matrix3Xd p = X * d.X_HL[ld.link] * m.link(ld.link).hull.samples;
+      double brute = std::numeric_limits<double>::infinity();
+      for (int s = 0; s < p.cols(); ++s)
+        brute = std::min(brute, can.SignedDistance(p.col(s)).distance);
+      EXPECT_EQ(ld.distance, brute) << m.link(ld.link).name;
     }
   }
 }

@@ -335,14 +335,15 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
   aopt.max_penetration_m = options.max_penetration_m;
   aopt.table = options.table;
   aopt.z_table = object.bounds().min().z();
-  const double reserve_s = options.time_limit_ms > 0 ? 0.05e-3 * options.time_limit_ms : 0.0;
+  const double reserve_s = options.time_limit_ms > 0 ? 0.2e-3 * options.time_limit_ms : 0.0;
   std::optional<taxonomy::PlannedGrasp> best;
   std::string last_reason = "no seed reached the hand stage";
   int hand_runs = 0;
   for (size_t i = 0; i < seeds.size() && hand_runs < options.hand_stage_seeds; ++i) {
     const Seed& seed = seeds[i];
     if (seed.jn <= kRayFailureValue) break;
-    // Keep 5 % of the limit for the last checks (quality with Qhull, acceptance).
+    // Keep 20 % of the limit for what cannot be interrupted (one IK call, the final quality
+    // with Qhull, acceptance).
     if (!budget.TimeLeft() || budget.RemainingSeconds() < reserve_s) break;
     // After an accepted grasp, only a seed whose θ-stage J_normalized promises a clear gain is
     // worth another IK + Ipopt run.
@@ -417,7 +418,10 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
         result.ipopt_details.push_back(sol.details);
         out.ipopt_run = true;
         out.ipopt = sol.details;
+        // Only a point meeting its rows (pads on the surface within the acceptance tolerance)
+        // gives a grasp: the contacts are the pads' nearest surface points.
         if (!sol.solved || !sol.z.allFinite()) return false;
+        if (sol.max_constraint_violation > 0.5 * options.max_surface_distance_m) return false;
         taxonomy::PlannedGrasp g = GraspFromConfiguration(
             object, hand, pf, seed.theta, problem.WristPose(sol.z),
             problem.Joints(sol.z).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()), &data);

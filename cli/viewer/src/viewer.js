@@ -81,8 +81,9 @@ function makePrimitive(prim) {
       {color: kColors.primitive, transparent: true, opacity: 0.08, depthWrite: false})));
   // Outline: creases sharper than 30 degrees (box edges, cylinder/cone rims); a sphere has
   // none, so it gets a coarse wireframe.
+  // (Lat-long quads are planar: a 1 degree crease angle keeps meridians and parallels only.)
   const outline = prim.primitive === 'sphere'
-      ? new THREE.WireframeGeometry(new THREE.SphereGeometry(d.radius, 12, 6))
+      ? new THREE.EdgesGeometry(new THREE.SphereGeometry(d.radius, 12, 6), 1)
       : new THREE.EdgesGeometry(g, 30);
   group.add(new THREE.LineSegments(outline,
                                    new THREE.LineBasicMaterial({color: kColors.primitive})));
@@ -265,6 +266,20 @@ function main() {
   controls.target.copy(sphere.center);
   controls.update();
 
+  // With the panel shown, centre the scene in the free part of the window (a view offset of
+  // half the panel's width; none when the panel is hidden, e.g. #hide=panel).
+  function placeView() {
+    const panel = document.getElementById('viewer-panel');
+    const w = window.innerWidth, h = window.innerHeight;
+    const shift = panel.hidden ? 0 : Math.min(panel.offsetWidth + 8, w / 3) / 2;
+    if (shift > 0) {
+      camera.setViewOffset(w, h, -shift, 0, w, h);
+    } else {
+      camera.clearViewOffset();
+    }
+  }
+  placeView();
+
   function render() {
     renderer.render(world, camera);
     const cam = document.getElementById('viewer-camera');
@@ -278,6 +293,7 @@ function main() {
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => {
     camera.aspect = window.innerWidth / window.innerHeight;
+    placeView();
     camera.updateProjectionMatrix();
     renderer.setSize(window.innerWidth, window.innerHeight, false);
     render();

@@ -1,5 +1,8 @@
 # Planner benchmark (optimiser vs random re-sampling, physics replay) and scaling benchmarks.
-if(TARGET trigrasp_opt AND TARGET trigrasp_taxonomy AND TARGET trigrasp_physics)
+# Needs the optimiser's BestGrasp (opt/synthesis.h) and the random planner.
+if(TARGET trigrasp_opt AND TARGET trigrasp_taxonomy AND TARGET trigrasp_physics
+   AND EXISTS ${TRIGRASP_SOURCE_ROOT}/opt/synthesis.h
+   AND EXISTS ${TRIGRASP_SOURCE_ROOT}/taxonomy/random_planner.h)
   add_executable(planner_benchmark planner_benchmark.cc)
   target_include_directories(planner_benchmark PRIVATE ${TRIGRASP_SOURCE_ROOT})
   target_link_libraries(planner_benchmark PRIVATE trigrasp::opt trigrasp::taxonomy

@@ -284,12 +284,14 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
       o.friction = friction;
       o.cone_edges = cone_edges;
       o.grasp_types = types;
-      if (time_limit_ms > 0) o.time_limit_ms = time_limit_ms;
+      o.time_limit_ms = time_limit_ms;
       o.max_evaluations = max_evaluations;
       o.seed = seed;
       o.table = table;
       std::string error;
       if (!o.IsValid(&error)) throw std::invalid_argument("planner optimize: " + error);
+      settings["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
+      settings["ipopt_stage"] = o.run_ipopt_stage;
       result = opt::BestGrasp(object, *hand, o).plan;
     }
   }

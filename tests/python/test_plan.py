@@ -78,3 +78,14 @@ def test_bad_options_raise_value_error():
         trigrasp.plan("box:0.05,0.05,0.12", grasp_type="spherical")  # Table 2: not for boxes
     with pytest.raises(ValueError, match="friction"):
         trigrasp.plan("box:0.05,0.05,0.12", friction=-0.1)
+
+
+def test_optimize_plan_equals_the_cli(tmp_path):
+    # The default planner with an evaluation budget (deterministic per seed).
+    args = ["box:0.05,0.05,0.12", "--seed", "2", "--max-evaluations", "300"]
+    out = tmp_path / "plan.json"
+    code, _, err = run_cli("plan", *args, "--out", str(out))
+    assert code in (0, 1), err
+    p = trigrasp.plan("box:0.05,0.05,0.12", seed=2, max_evaluations=300)
+    assert p.to_dict()["planner"] == "optimize"
+    assert without_timing(p.to_dict()) == without_timing(json.loads(out.read_text()))

@@ -11,7 +11,9 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -155,13 +157,59 @@ TriangleMesh ReadBinaryStl(const std::string& data) {
   return JoinIdenticalCorners(corners);
 }
 
+// assimp 5.2 loops forever on a PLY header that never ends (a truncated file) or that has a line
+// it does not know (e.g. "property flo$at y"); found by tests/fuzz (fuzz_mesh_ply,
+// tests/fuzz/crashes/mesh_ply/). So the header is checked line by line before assimp reads it.
+void CheckPlyHeader(const std::string& data, const std::string& path) {
+  static const std::set<std::string> kTypes = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  std::istringstream in(data);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::vector<std::string> w{std::istream_iterator<std::string>(words),
+                               std::istream_iterator<std::string>()};
+    const auto bad = [&](const std::string& what) {
+      Fail(path, "PLY header line " + std::to_string(number) + ": " + what);
+    };
+    if (number == 1) {
+      if (w.size() != 1 || w[0] != "ply") bad("expected 'ply'");
+      continue;
+    }
+    if (w.empty()) bad("empty line");
+    if (w[0] == "end_header" && w.size() == 1) return;
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (w.size() != 3 ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
+        bad("bad format line");
+      }
+    } else if (w[0] == "element") {
+      if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos) {
+        bad("expected 'element NAME COUNT'");
+      }
+    } else if (w[0] == "property") {
+      const bool list = w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) && kTypes.count(w[3]);
+      if (!list && !(w.size() == 3 && kTypes.count(w[1]))) bad("bad property line");
+    } else {
+      bad("unknown keyword '" + w[0] + "'");
+    }
+  }
+  Fail(path, "PLY header has no end_header line (truncated file?)");
+}
+
 // ---- assimp (ASCII STL, PLY) without vertex joining ----
 TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
   Assimp::Importer importer;
-  // Keep points and lines out; no JoinIdenticalVertices (file indexing kept).
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  // No post-processing, so no JoinIdenticalVertices (file indexing kept) and no Triangulate:
+  // Debian's assimp 5.2 has ai_assert enabled, and aiProcess_Triangulate aborts the process on a
+  // PLY whose face data is truncated (TriangulateProcess.cpp:238; found by tests/fuzz,
+  // tests/fuzz/crashes/mesh_ply/). Polygons are fan-triangulated below, points and lines skipped.
+  const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) Fail(path, std::string("cannot parse: ") + importer.GetErrorString());
   std::vector<double> v;
   std::vector<int> f;
@@ -176,15 +224,18 @@ TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
     }
     for (unsigned i = 0; i < mesh->mNumFaces; ++i) {
       const aiFace& face = mesh->mFaces[i];
-      if (face.mNumIndices != 3) continue;
-      for (int k = 0; k < 3; ++k) {
-        const unsigned idx = face.mIndices[k];
-        if (idx >= mesh->mNumVertices) Fail(path, "face index out of range");
-        f.push_back(base + static_cast<int>(idx));
-        if (join_corners) {
-          corners.push_back(mesh->mVertices[idx].x);
-          corners.push_back(mesh->mVertices[idx].y);
-          corners.push_back(mesh->mVertices[idx].z);
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;  // point, line, empty
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) Fail(path, "face index out of range");
+      }
+      for (unsigned t = 1; t + 1 < face.mNumIndices; ++t) {  // fan (0, t, t + 1)
+        for (const unsigned idx : {face.mIndices[0], face.mIndices[t], face.mIndices[t + 1]}) {
+          f.push_back(base + static_cast<int>(idx));
+          if (join_corners) {
+            corners.push_back(mesh->mVertices[idx].x);
+            corners.push_back(mesh->mVertices[idx].y);
+            corners.push_back(mesh->mVertices[idx].z);
+          }
         }
       }
     }
@@ -242,11 +293,7 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
     const std::string data = ReadFile(path);
     mesh = IsBinaryStl(data) ? ReadBinaryStl(data) : ReadWithAssimp(path, true);
   } else if (ext == "ply") {
-    // assimp 5.2 loops forever on a PLY header that never ends (a truncated file); found by
-    // tests/fuzz (fuzz_mesh_ply, tests/fuzz/crashes/mesh_ply/), so such files are refused here.
-    if (ReadFile(path).find("end_header") == std::string::npos) {
-      Fail(path, "PLY header has no end_header line (truncated file?)");
-    }
+    CheckPlyHeader(ReadFile(path), path);
     mesh = ReadWithAssimp(path, false);
   } else {
     Fail(path, "unsupported format '." + ext + "' (use .obj, .stl or .ply)");

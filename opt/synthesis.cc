@@ -339,7 +339,9 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
   std::optional<taxonomy::PlannedGrasp> best;
   std::string last_reason = "no seed reached the hand stage";
   int hand_runs = 0;
-  for (size_t i = 0; i < seeds.size() && hand_runs < options.hand_stage_seeds; ++i) {
+  // At most hand_stage_seeds seeds once a grasp is accepted; until then every seed whose rays
+  // hit, in θ-stage order, while time lasts.
+  for (size_t i = 0; i < seeds.size() && (hand_runs < options.hand_stage_seeds || !best); ++i) {
     const Seed& seed = seeds[i];
     if (seed.jn <= kRayFailureValue) break;
     // Keep 20 % of the limit for what cannot be interrupted (one IK call, the final quality
@@ -354,41 +356,30 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
     out.hand_stage = true;
     PreformContacts contacts;
     if (pf.ComputeContacts(object, seed.theta, &contacts) != PreformStatus::kOk) continue;
-    taxonomy::RealizeOptions ropt;
-    ropt.match_normals = true;  // pads facing their contacts: a collision-poor Ipopt start
+    // Candidate A: the IK realisation the random planner uses (taxonomy::RealizeGrasp,
+    // default options); when it passes acceptance the hand stage of this seed is done.
     kinematics::IkResult ik;
     taxonomy::PlannedGrasp g0 =
-        taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
+        taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, {}, &data, &ik);
     result.summary.ik_iterations += ik.iterations;
-    // IK polish: positions only, from the normal-matched solution (which trades position for
-    // pad orientation); the orientation stays close, the pads land on the contacts.
-    if (ik.max_residual_m > 1e-5) {
-      std::vector<kinematics::IkTarget> targets;
-      for (int c = 0; c < contacts.count; ++c) {
-        kinematics::IkTarget t;
-        t.pad = contacts.contacts[c].ray.pad;
-        t.p_O = contacts.contacts[c].contact.p_OC;
-        targets.push_back(t);
-      }
-      const kinematics::IkResult polish =
-          kinematics::SolveIk(hand, targets, g0.X_OH, g0.q, kinematics::IkOptions{}, &data);
-      result.summary.ik_iterations += polish.iterations;
-      if (polish.max_residual_m < ik.max_residual_m) {
-        g0.X_OH = polish.X_OH;
-        g0.q = polish.q;
-        ik = polish;
-      }
+    g0.quality = taxonomy::ReportedQuality(object, g0, qopt);
+    std::vector<taxonomy::PlannedGrasp> candidates;
+    candidates.push_back(g0);
+    const bool a_accepted = taxonomy::CheckAcceptance(object, hand, g0, aopt, &data).accepted;
+    // Otherwise the Ipopt start: IK with the pad normals matched (pads facing their contacts,
+    // fewer collisions), which trades some reach for orientation.
+    if (!a_accepted) {
+      taxonomy::RealizeOptions ropt;
+      ropt.match_normals = true;
+      g0 = taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
+      result.summary.ik_iterations += ik.iterations;
     }
     out.ik_max_residual_m = ik.max_residual_m;
     out.ik_reachable = ik.max_residual_m <= options.max_reach_error_m;
 
-    std::vector<taxonomy::PlannedGrasp> candidates;
-    // Candidate A: the IK solution on the θ-stage contacts.
-    g0.quality = taxonomy::ReportedQuality(object, g0, qopt);
-    candidates.push_back(g0);
     // Candidates B, C: the Ipopt stage from the IK solution — first feasibility restoration
     // (nearest configuration meeting reach, facing, collision, table), then the margin NLP.
-    if (options.run_ipopt_stage && ik.max_residual_m < 0.05 && budget.TimeLeft()) {
+    if (!a_accepted && options.run_ipopt_stage && ik.max_residual_m < 0.05 && budget.TimeLeft()) {
       internal::HandProblemSettings hs;
       hs.penetration_allowance_m = options.ipopt_penetration_allowance_m;
       hs.table = options.table;

@@ -4,7 +4,7 @@
 //   opt_synthesis_benchmark                      Google Benchmark timings of BestGrasp per object
 //   opt_synthesis_benchmark --table [--filter S] the comparison table (markdown) instead:
 //     per object: optimiser status, time, J; the random planner with the same wall time (it keeps
-//     sampling until the time is up, j_threshold = ∞) and the random planner run to its own end
+//     sampling until the time is up, j_threshold = 1e9) and the random planner run to its own end
 //     (defaults: first accepted grasp with J ≥ 0.1) with the time it needed.
 //   opt_synthesis_benchmark --compare-nlopt [--filter S]  θ stage with BOBYQA, COBYLA, SBPLX, SLSQP
 #include <benchmark/benchmark.h>
@@ -109,7 +109,7 @@ int Table(const std::string& filter) {
     // Random planner, same wall time, keeps the best accepted grasp until the time is up.
     taxonomy::RandomPlannerOptions ro;
     ro.time_limit_ms = t_opt;
-    ro.j_threshold = std::numeric_limits<double>::infinity();
+    ro.j_threshold = 1e9;  // never "good enough": keep sampling until the time is up
     ro.max_rounds = 1000000;
     const taxonomy::PlanResult same = taxonomy::PlanRandom(object, prim, Hand(), ro);
     const double J_same = same.grasp ? same.grasp->quality.J : 0.0;

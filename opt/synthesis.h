@@ -50,9 +50,11 @@ struct SynthesisOptions {
   double max_penetration_m = 1e-3;       ///< No link deeper than this in the object.
   // ---- Stages ----
   bool run_nlopt_stage = true;  ///< Off: the screened θ go to the hand stage directly.
-  /// Ipopt feasibility restoration after IK: the configuration nearest the IK solution that
-  /// meets reach (pads on the surface), facing, collision and table rows. Off: IK only.
-  bool run_ipopt_stage = true;
+  /// Ipopt feasibility restoration when the IK realisation fails acceptance: the configuration
+  /// nearest the (normal-matched) IK solution that meets reach (pads on the surface), facing,
+  /// collision and table rows. Off by default: on the benchmark objects it never turned a
+  /// rejected seed into the returned grasp, and cost 5-10x the query time (issue-6 note).
+  bool run_ipopt_stage = false;
   /// Then the Ipopt margin NLP (gauge form) from the feasible point. Off by default: measured on
   /// the primitives it did not raise J from the feasible point within 25 iterations (see the
   /// issue-6 note); the grasp it returns is used only when it is accepted and better.

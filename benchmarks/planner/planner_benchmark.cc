@@ -185,8 +185,9 @@ void WriteCsv(const std::string& path, const std::vector<Run>& runs) {
   f << "object,class,planner,budget,budget_value,seed,status,accepted,type,J,J_normalized,"
        "epsilon,time_ms,evaluations,iterations,seeds_tried,time_to_first_ms,validated,held,"
        "failed_phase,max_displacement_m,max_rotation_deg,initial_penetration_m,physics_ms\n";
+  // Object names may hold commas (primitive specs): quote that field (RFC 4180).
   for (const Run& r : runs) {
-    f << r.object << ',' << r.klass << ',' << r.planner << ',' << r.budget << ','
+    f << '"' << r.object << '"' << ',' << r.klass << ',' << r.planner << ',' << r.budget << ','
       << Num(r.budget_value, 8) << ',' << r.seed << ',' << r.status << ',' << r.accepted << ','
       << r.type << ',' << Num(r.J, 8) << ',' << Num(r.J_normalized, 8) << ',' << Num(r.epsilon, 8)
       << ',' << Num(r.time_ms, 6) << ',' << r.evaluations << ',' << r.iterations << ','

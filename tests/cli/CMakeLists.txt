@@ -34,3 +34,10 @@ if(TARGET trigrasp_taxonomy)
   add_test(NAME cli_readme_example COMMAND cli_readme_example)
   set_tests_properties(cli_readme_example PROPERTIES TIMEOUT 300)
 endif()
+
+# Reliability (issue 9): hard limits, degenerate objects and determinism of `trigrasp plan`.
+if(EXISTS ${TRIGRASP_SOURCE_ROOT}/cli/plan_command.cc)
+  trigrasp_test(cli_plan_limits_reliability_test SOURCES plan_limits_reliability_test.cc
+    DEPS nlohmann_json::nlohmann_json)
+  add_dependencies(cli_plan_limits_reliability_test trigrasp)
+endif()

@@ -6,4 +6,7 @@ if(TARGET trigrasp_taxonomy)
   trigrasp_test(taxonomy_plan_command_test SOURCES plan_command_test.cc
     DEPS nlohmann_json::nlohmann_json)
   add_dependencies(taxonomy_plan_command_test trigrasp)
+  # Two threads planning at once on shared models (issue 9; scripts/tsan runs it under TSan).
+  trigrasp_test(taxonomy_random_planner_concurrency_test
+    SOURCES random_planner_concurrency_test.cc DEPS trigrasp::taxonomy)
 endif()

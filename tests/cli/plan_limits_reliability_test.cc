@@ -147,8 +147,15 @@ int64_t WriteSphereStl(const std::string& path, double r, int lon, int lat) {
 TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   ScratchDir dir("plan_big");
   // 2 * 1000 * 1000 = 2,000,000 triangles, a 4 cm ball (graspable), 100 MB of binary STL.
-  const int64_t n = WriteSphereStl(dir / "ball.stl", 0.04, 1000, 1001);
-  ASSERT_EQ(n, 2000000);
+  // Under AddressSanitizer (scripts/test --sanitize, ~10x slower) a tenth of that: the sanitizer
+  // looks for memory errors, which the smaller mesh exercises the same way.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  constexpr int kLon = 316;
+#else
+  constexpr int kLon = 1000;
+#endif
+  const int64_t n = WriteSphereStl(dir / "ball.stl", 0.04, kLon, kLon + 1);
+  ASSERT_EQ(n, 2LL * kLon * kLon);
   // Its size, as `trigrasp info` reports it.
   const RunResult info = RunTrigrasp(dir, "info " + (dir / "ball.stl"));
   ASSERT_EQ(info.exit_code, 0) << info.err;
@@ -156,7 +163,7 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   EXPECT_EQ(stats.at("triangles").get<int64_t>(), n);
   // Every corner of the file is shared by the neighbouring facets bit-identically: the STL
   // reader joins them into lon * (lat - 1) + 2 vertices.
-  EXPECT_EQ(stats.at("vertices").get<int64_t>(), 1000 * 1000 + 2);
+  EXPECT_EQ(stats.at("vertices").get<int64_t>(), int64_t{kLon} * kLon + 2);
   // The plan, with a time limit.
   const RunResult r = RunTrigrasp(dir, "plan " + (dir / "ball.stl") + " --time-limit-ms 5000");
   const json j = ParsePlan(r);
@@ -171,8 +178,8 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   getrusage(RUSAGE_CHILDREN, &usage);
   const double peak_gb = usage.ru_maxrss / 1024.0 / 1024.0;
   RecordProperty("peak_rss_gb", std::to_string(peak_gb));
-  std::printf("2M-triangle plan: status %s, wall %.1f s, peak RSS %.2f GB\n",
-              j.value("status", "").c_str(), r.wall_s, peak_gb);
+  std::printf("%lld-triangle plan: status %s, wall %.1f s, peak RSS %.2f GB\n",
+              static_cast<long long>(n), j.value("status", "").c_str(), r.wall_s, peak_gb);
   EXPECT_LT(peak_gb, 4.0);
 }
 

@@ -51,6 +51,11 @@ std::string ReadTextFile(const std::string& path) {
   return ss.str();
 }
 
+void Progress(bool quiet, const std::string& line) {
+  if (quiet || ::isatty(STDERR_FILENO) == 0) return;
+  std::cerr << "trigrasp: " << line << '\n';
+}
+
 nlohmann::json JsonNumber(double value) {
   if (!std::isfinite(value)) return nullptr;
   return value;

@@ -1,10 +1,9 @@
 #pragma once
 // Helpers shared by the trigrasp commands: errors that end in exit 2, atomic output, JSON numbers.
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace trigrasp::cli {
 
@@ -26,6 +25,10 @@ void WriteOutput(const std::string& path, const std::string& text);
 
 /// Reads a whole file ("-" = stdin); throws UsageError naming the path when it cannot.
 std::string ReadTextFile(const std::string& path);
+
+/// Prints "trigrasp: <line>" on stderr when stderr is a terminal and `quiet` is false: progress
+/// for people watching long work, never mixed into output that a script reads.
+void Progress(bool quiet, const std::string& line);
 
 /// JSON for a double: finite values as numbers, +/-inf and NaN as null (the contract has no NaN).
 nlohmann::json JsonNumber(double value);

@@ -56,6 +56,11 @@ void AddFkCommand(CLI::App& app, ExitCode* code) {
                   "or a file holding it ('-' = stdin)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
+  cmd->footer(
+      "Example:\n"
+      "  trigrasp fk --hand bh282 --joints '{\"bh_j11_joint\": 0.5, \"bh_j12_joint\": 1.0}'\n"
+      "prints {\"links\": {name: {\"position\", \"quaternion\" [w,x,y,z]}}, \"pads\": {...}}\n"
+      "in the hand base frame (the URDF root link).");
   cmd->callback([args, code] { RunFk(*args, code); });
 }
 

@@ -35,9 +35,13 @@ Output (contract §7): {"status", "message", "object", "hand", "planner", "setti
 "grasp": {"type", "preform", "wrist_pose", "joints", "contacts", "quality",
 "max_penetration_m", "max_reach_error_m"} or null, "stats"}.
 Exit codes: 0 grasp found, 1 no acceptable grasp (JSON still written, "message" says why),
-2 bad input.)";
+2 bad input.
+Examples:
+  trigrasp plan meshes/data/ycb/005_tomato_soup_can.obj --out grasp.json --html grasp.html
+  trigrasp plan box:0.06,0.04,0.2 --planner random --seed 3 --grasp-type pinch)";
 
 struct PlanArgs {
+  bool quiet = false;
   std::string object;
   std::string hand = "barrett8";
   std::string planner = "optimize";
@@ -245,10 +249,15 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
       ->capture_default_str();
   cmd->add_option("--j-threshold", a->j_threshold, "random: J below this is too marginal")
       ->capture_default_str();
+  cmd->add_flag("--quiet,-q", a->quiet, "No progress lines on stderr (shown only on a terminal)");
   cmd->footer(kPlanFooter);
   cmd->callback([a, code]() {
     try {
+      Progress(a->quiet,
+               "planning " + a->object + " with " + a->hand + " (" + a->planner + " planner)...");
       RunPlan(*a, code);
+      Progress(a->quiet, std::string("plan ") + (code->value == 0 ? "found" : "not found") +
+                             (a->out.empty() ? "" : ", wrote " + a->out));
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }

@@ -19,6 +19,7 @@ namespace trigrasp::cli {
 namespace {
 
 struct ValidateArgs {
+  bool quiet = false;
   std::string plan_path;
   std::string out;
   physics::ValidationOptions options;
@@ -99,7 +100,17 @@ void AddValidateCommand(CLI::App& app, ExitCode* code) {
   cmd->add_flag("--gravity", args->options.gravity,
                 "Gravity -z (object frame) on during every stage (default off: the pushes are "
                 "the load)");
-  cmd->callback([args, code] { RunValidate(*args, code); });
+  cmd->footer(
+      "Example:\n"
+      "  trigrasp plan sphere:0.045 --out plan.json && trigrasp validate plan.json\n"
+      "prints {\"held\": true|false, \"failed_phase\": null|name, \"phases\": [...]}.");
+  cmd->add_flag("--quiet,-q", args->quiet,
+                "No progress lines on stderr (shown only on a terminal)");
+  cmd->callback([args, code] {
+    Progress(args->quiet, "replaying " + args->plan_path + " in MuJoCo (7 phases)...");
+    RunValidate(*args, code);
+    Progress(args->quiet, code->value == 0 ? "held" : "dropped");
+  });
 }
 
 }  // namespace trigrasp::cli

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/meshes_json.h"
+#include "cli/object_args.h"
 #include "meshes/object_model.h"
 
 namespace trigrasp::cli {
@@ -25,30 +26,16 @@ Example:
 Exit codes: 0 done, 2 bad input (one line on stderr).
 )";
 
-struct InfoArgs {
-  std::string object;
-  std::string out;
-  double scale = 0;
-};
-
 }  // namespace
 
 void AddInfoCommand(CLI::App& app, ExitCode* code) {
-  auto args = std::make_shared<InfoArgs>();
+  auto args = std::make_shared<ObjectArgs>();
   CLI::App* cmd = app.add_subcommand(
       "info", "Mesh statistics: triangles, vertices, watertight, center, torque_scale, bounds");
-  cmd->add_option("OBJECT", args->object, "Mesh file, primitive spec, cup, flask")->required();
-  cmd->add_option("--scale", args->scale,
-                  "Multiply mesh coordinates by this factor (> 0); disables the unit check");
-  cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
+  AddObjectArgs(cmd, args.get());
   cmd->footer(kInfoFooter);
   cmd->callback([args, cmd, code]() {
-    if (cmd->count("--scale") > 0 && !(args->scale > 0)) {
-      throw UsageError("--scale must be > 0, got " + std::to_string(args->scale));
-    }
-    meshes::MeshLoadOptions options;
-    options.scale = args->scale;
-    const meshes::ObjectModel object = meshes::LoadObject(args->object, options);
+    const meshes::ObjectModel object = LoadObjectFromArgs(*cmd, *args);
     WriteOutput(args->out, Dump(ObjectInfoToJson(object)));
     code->value = 0;
   });

@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -20,6 +23,18 @@ namespace trigrasp::kinematics::internal {
 
 LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::string& what) {
   if (points.cols() < 4) throw std::invalid_argument(what + ": fewer than 4 collision points");
+  if (!points.allFinite()) throw std::invalid_argument(what + ": non-finite collision point");
+  {
+    const Eigen::Vector3d lo = points.rowwise().minCoeff(), hi = points.rowwise().maxCoeff();
+    const double half_diagonal = 0.5 * (hi - lo).norm();
+    if (half_diagonal > kMaxLinkRadius) {
+      std::ostringstream msg;
+      msg << what << ": collision geometry is " << std::setprecision(3) << 2 * half_diagonal
+          << " m across (a hand link may span at most " << 2 * kMaxLinkRadius
+          << " m; URDF lengths are metres: is it written in millimetres?)";
+      throw std::invalid_argument(msg.str());
+    }
+  }
   LinkHull hull;
   std::vector<std::array<int, 3>> tris;
   std::vector<Eigen::Vector4d> planes;
@@ -75,7 +90,30 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
     hull.planes.col(i) = planes[i];
   }
 
-  // Samples: vertices, points along each edge, and interior grid points of each triangle.
+  // Samples: vertices, points along each edge, and interior grid points of each triangle. The
+  // number of grid points grows with hull area / spacing^2: for a huge link (a URDF written in
+  // millimetres) or a tiny sample_spacing it would be millions, so the spacing grows until the
+  // count is at most kMaxSampleCandidates (the bundled hands need at most a quarter of it and keep
+  // the requested spacing exactly).
+  // Grid steps along a segment of `length` (the cap below keeps it far from int overflow).
+  auto steps = [](double length, double h) { return std::max(1.0, std::ceil(length / h)); };
+  auto candidates = [&](double h) {
+    double n = 0;
+    std::set<std::pair<int, int>> seen;
+    for (const auto& t : tris) {
+      const Eigen::Vector3d &a = verts[t[0]], &b = verts[t[1]], &c = verts[t[2]];
+      for (int e = 0; e < 3; ++e) {
+        const int i0 = std::min(t[e], t[(e + 1) % 3]), i1 = std::max(t[e], t[(e + 1) % 3]);
+        if (seen.insert({i0, i1}).second) n += steps((verts[i1] - verts[i0]).norm(), h) - 1;
+      }
+      const double k = steps(std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}), h);
+      n += (k - 1) * (k - 2) / 2;
+    }
+    return n;
+  };
+  for (double n = candidates(spacing); n > kMaxSampleCandidates; n = candidates(spacing)) {
+    spacing *= std::isfinite(n) ? std::max(1.05, std::sqrt(n / kMaxSampleCandidates)) : 10.0;
+  }
   std::vector<Eigen::Vector3d> samples(verts.begin(), verts.end());
   std::set<std::pair<int, int>> edges;
   for (const auto& t : tris) {
@@ -83,13 +121,13 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
     for (int e = 0; e < 3; ++e) {
       const int i0 = std::min(t[e], t[(e + 1) % 3]), i1 = std::max(t[e], t[(e + 1) % 3]);
       if (!edges.insert({i0, i1}).second) continue;
-      const int k = static_cast<int>(std::ceil((verts[i1] - verts[i0]).norm() / spacing));
+      const int k = static_cast<int>(steps((verts[i1] - verts[i0]).norm(), spacing));
       for (int s = 1; s < k; ++s) {
         samples.push_back(verts[i0] + (verts[i1] - verts[i0]) * (double(s) / k));
       }
     }
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int k = static_cast<int>(std::ceil(longest / spacing));
+    const int k = static_cast<int>(steps(longest, spacing));
     for (int i = 1; i < k; ++i) {
       for (int j = 1; i + j < k; ++j) {
         samples.push_back(a + (b - a) * (double(i) / k) + (c - a) * (double(j) / k));

@@ -12,3 +12,6 @@ endif()
 trigrasp_test(kinematics_hand_collision_test SOURCES hand_collision_test.cc
   DEPS trigrasp::kinematics trigrasp::meshes)
 trigrasp_test(kinematics_allocation_test SOURCES allocation_test.cc DEPS trigrasp::kinematics)
+# Hard limits of hand loading (issue 9, reliability).
+trigrasp_test(kinematics_hull_limits_reliability_test SOURCES hull_limits_reliability_test.cc
+  DEPS trigrasp::kinematics)

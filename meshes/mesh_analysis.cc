@@ -64,10 +64,13 @@ MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
   for (int t = 0; t < mesh.num_triangles(); ++t)
     is_root[FindRoot(parent, mesh.triangles(0, t))] = 1;
   r.shells = static_cast<int>(std::count(is_root.begin(), is_root.end(), 1));
-  r.self_intersections = internal::CountSelfIntersections(mesh);
+  const internal::SelfIntersectionCount crossings = internal::CountSelfIntersections(
+      mesh, internal::SelfIntersectionWorkBudget(mesh.num_triangles()));
+  r.self_intersections = crossings.count;
+  r.self_intersections_complete = crossings.complete;
   r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && r.inconsistent_edges == 0 &&
              mesh.num_triangles() > 0;
-  r.watertight = r.closed && r.self_intersections == 0;
+  r.watertight = r.closed && r.self_intersections == 0 && crossings.complete;
   if (r.boundary_edges > 0) {
     r.warnings.push_back("open surface: " + std::to_string(r.boundary_edges) + " boundary edges");
   }
@@ -79,7 +82,12 @@ MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
     r.warnings.push_back(std::to_string(r.inconsistent_edges) +
                          " edges with inconsistent triangle orientation");
   }
-  if (r.self_intersections > 0) {
+  if (!crossings.complete) {
+    r.warnings.push_back("at least " + std::to_string(r.self_intersections) +
+                         " self-intersecting triangle pairs (check stopped after " +
+                         std::to_string(crossings.work) +
+                         " pair tests: many triangles overlap one another)");
+  } else if (r.self_intersections > 0) {
     r.warnings.push_back(std::to_string(r.self_intersections) +
                          " self-intersecting triangle pairs");
   }

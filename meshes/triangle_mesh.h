@@ -35,13 +35,17 @@ inline constexpr double kMinExtent = 0.005;
 /// What the loader (or AnalyzeMesh) found. Defects here are warnings, not errors.
 struct MeshLoadReport {
   int degenerate_dropped = 0;  ///< triangles dropped: repeated index or (near) zero area.
-  bool watertight = false;     ///< closed() and no self-intersecting triangle pairs.
+  bool watertight = false;     ///< closed, no self-intersecting pairs, and the check complete.
   bool closed = false;         ///< every edge (by vertex index) used exactly twice, oppositely.
   int boundary_edges = 0;      ///< edges used by exactly one triangle.
   int non_manifold_edges = 0;  ///< edges used by three or more triangles.
   int inconsistent_edges = 0;  ///< edges used twice in the same direction (flipped triangles).
   int self_intersections = 0;  ///< triangle pairs sharing no vertex index that cross.
-  int shells = 0;              ///< connected components (triangles sharing a vertex index).
+  /// False when the self-intersection check stopped at its work budget (200 box-tree pair tests
+  /// per triangle + 1e6; only meshes with thousands of mutually overlapping triangles reach it):
+  /// self_intersections is then a lower bound and the warning says "at least N".
+  bool self_intersections_complete = true;
+  int shells = 0;                     ///< connected components (triangles sharing a vertex index).
   std::vector<std::string> warnings;  ///< one human-readable line per defect found.
 };
 

@@ -398,25 +398,43 @@ bool TrianglesCross(const TriangleMesh& m, int s, int t) {
 
 }  // namespace
 
-int CountSelfIntersections(const TriangleMesh& mesh) {
+long long SelfIntersectionWorkBudget(long long num_triangles) {
+  return kSelfIntersectionWorkBase + kSelfIntersectionWorkPerTriangle * num_triangles;
+}
+
+SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work) {
+  SelfIntersectionCount result;
   const auto boxes = TriangleBoxes(mesh);
   AabbTree tree(boxes);
-  if (tree.empty()) return 0;
+  if (tree.empty()) return result;
   const auto& nodes = tree.nodes();
   const auto& order = tree.order();
-  int count = 0;
+  int& count = result.count;
+  long long& work = result.work;
   std::vector<std::pair<int, int>> stack;
   stack.emplace_back(0, 0);
   while (!stack.empty()) {
+    if (work >= max_work) {
+      result.complete = false;
+      break;
+    }
     auto [a, b] = stack.back();
     stack.pop_back();
+    ++work;
     const auto& na = nodes[a];
     const auto& nb = nodes[b];
     if (!na.box.intersects(nb.box)) continue;
     const bool leaf_a = na.left < 0, leaf_b = nb.left < 0;
     if (leaf_a && leaf_b) {
       for (int i = na.begin; i < na.end; ++i) {
-        for (int j = (a == b ? i + 1 : nb.begin); j < nb.end; ++j) {
+        // Also checked per row: a leaf of coincident triangles (depth limit) may be large.
+        if (work >= max_work) {
+          result.complete = false;
+          return result;
+        }
+        const int j0 = a == b ? i + 1 : nb.begin;
+        work += nb.end - j0;
+        for (int j = j0; j < nb.end; ++j) {
           const int s = order[i], t = order[j];
           if (!boxes[s].intersects(boxes[t])) continue;
           if (TrianglesCross(mesh, s, t)) ++count;
@@ -434,7 +452,7 @@ int CountSelfIntersections(const TriangleMesh& mesh) {
       stack.emplace_back(a, nb.right);
     }
   }
-  return count;
+  return result;
 }
 
 }  // namespace trigrasp::meshes::internal

@@ -81,7 +81,24 @@ Rectangle2d MinAreaRectangle(const std::vector<Eigen::Vector2d>& hull);
 /// unit projection of the most perpendicular coordinate axis.
 Eigen::Matrix3d FrameFromAxis(const Eigen::Vector3d& z);
 
-/// Self-intersecting triangle pairs (sharing no vertex index; touching does not count).
-int CountSelfIntersections(const TriangleMesh& mesh);
+/// Result of CountSelfIntersections.
+struct SelfIntersectionCount {
+  int count = 0;         ///< crossing pairs found (a lower bound when !complete).
+  long long work = 0;    ///< bounding-box tree node pairs plus triangle pairs examined.
+  bool complete = true;  ///< false: stopped after `max_work` (many overlapping triangles).
+};
+
+/// Default work budget for a mesh of `num_triangles`: kSelfIntersectionWorkPerTriangle per
+/// triangle plus kSelfIntersectionWorkBase. The bundled YCB scans need 24-43 per triangle (see
+/// tests/meshes/self_intersection_budget_reliability_test.cc); the check is quadratic only when
+/// thousands of triangles overlap one another (e.g. a fan of coincident triangles).
+inline constexpr long long kSelfIntersectionWorkPerTriangle = 200;
+inline constexpr long long kSelfIntersectionWorkBase = 1000000;
+long long SelfIntersectionWorkBudget(long long num_triangles);
+
+/// Self-intersecting triangle pairs (sharing no vertex index; touching does not count), over a
+/// bounding-box tree; stops (complete = false) once `max_work` node and triangle pairs have been
+/// examined.
+SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work);
 
 }  // namespace trigrasp::meshes::internal

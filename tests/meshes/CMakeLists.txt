@@ -5,3 +5,6 @@ foreach(name triangle_mesh primitives ray_cast signed_distance object_model prim
     trigrasp_test(meshes_${name}_test SOURCES ${name}_test.cc DEPS trigrasp::meshes)
   endif()
 endforeach()
+# Work budget of the self-intersection check (issue 9, reliability).
+trigrasp_test(meshes_self_intersection_budget_reliability_test
+  SOURCES self_intersection_budget_reliability_test.cc DEPS trigrasp::meshes)

@@ -166,7 +166,12 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
     r.primitive = *object.analytic();
     r.fit_score = 1.0;
   } else {
-    const meshes::FitResult fit = meshes::FitPrimitive(object);
+    meshes::FitResult fit;
+    try {
+      fit = meshes::FitPrimitive(object);
+    } catch (const std::invalid_argument& e) {  // e.g. a flat mesh: name the file (contract §4)
+      throw UsageError("object '" + a.object + "': " + e.what());
+    }
     r.primitive = fit.best;
     r.fit_score = fit.fit_score;
   }

@@ -26,11 +26,16 @@ void RunView(const ViewArgs& args) {
   nlohmann::json plan;
   try {
     plan = nlohmann::json::parse(ReadTextFile(args.plan_path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, also out_of_range (1e999)
     throw UsageError("'" + args.plan_path + "' is not JSON: " + e.what());
   }
   if (!plan.is_object()) throw UsageError("'" + args.plan_path + "': expected a plan object");
-  if (!args.object.empty()) plan["object"]["source"] = args.object;
+  if (!args.object.empty()) {
+    if (plan.contains("object") && !plan["object"].is_object()) {
+      throw UsageError("'" + args.plan_path + "': \"object\" must be an object");
+    }
+    plan["object"]["source"] = args.object;
+  }
   std::string out = args.out;
   if (out.empty()) {
     if (args.plan_path == "-") {
@@ -48,6 +53,8 @@ void RunView(const ViewArgs& args) {
   try {
     WriteGraspPage(out, plan, base_dir, options);
   } catch (const std::invalid_argument& e) {
+    throw UsageError("'" + args.plan_path + "': " + e.what());
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong JSON type
     throw UsageError("'" + args.plan_path + "': " + e.what());
   }
   if (!args.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';

@@ -20,8 +20,6 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-bool Positive(double x) { return std::isfinite(x) && x > 0; }
-
 std::string Trim(const std::string& s) {
   const size_t b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
@@ -52,30 +50,31 @@ std::string PrimitiveName(const Shape& shape) {
 
 bool IsValidShape(const Shape& shape, std::string* error) {
   std::string e;
+  // "<field> must be between 1e-06 and 1000 m (got <v>)"; `zero_ok` for cone radii.
+  auto check = [&](const std::string& field, double v, bool zero_ok = false) {
+    if (!e.empty() || (zero_ok && v == 0)) return;
+    if (std::isfinite(v) && v >= kMinPrimitiveSize && v <= kMaxPrimitiveSize) return;
+    std::ostringstream os;
+    os << field << " must be " << (zero_ok ? "0 or " : "") << "between " << kMinPrimitiveSize
+       << " and " << kMaxPrimitiveSize << " m (got " << v << ")";
+    e = os.str();
+  };
   std::visit(Overloaded{[&](const Box& b) {
-                          const char* names[3] = {"x", "y", "z"};
-                          for (int k = 0; k < 3; ++k)
-                            if (!Positive(b.size[k]) && e.empty())
-                              e = std::string("box size ") + names[k] + " must be finite and > 0";
+                          check("box size x", b.size.x());
+                          check("box size y", b.size.y());
+                          check("box size z", b.size.z());
                         },
-                        [&](const Sphere& s) {
-                          if (!Positive(s.radius)) e = "sphere radius must be finite and > 0";
-                        },
+                        [&](const Sphere& s) { check("sphere radius", s.radius); },
                         [&](const Cylinder& c) {
-                          if (!Positive(c.radius))
-                            e = "cylinder radius must be finite and > 0";
-                          else if (!Positive(c.height))
-                            e = "cylinder height must be finite and > 0";
+                          check("cylinder radius", c.radius);
+                          check("cylinder height", c.height);
                         },
                         [&](const Cone& c) {
-                          if (!(std::isfinite(c.bottom_radius) && c.bottom_radius >= 0))
-                            e = "cone bottom_radius must be finite and >= 0";
-                          else if (!(std::isfinite(c.top_radius) && c.top_radius >= 0))
-                            e = "cone top_radius must be finite and >= 0";
-                          else if (c.bottom_radius == 0 && c.top_radius == 0)
+                          check("cone bottom_radius", c.bottom_radius, true);
+                          check("cone top_radius", c.top_radius, true);
+                          if (e.empty() && c.bottom_radius == 0 && c.top_radius == 0)
                             e = "cone bottom_radius and top_radius cannot both be 0";
-                          else if (!Positive(c.height))
-                            e = "cone height must be finite and > 0";
+                          check("cone height", c.height);
                         }},
              shape);
   if (error != nullptr) *error = e;

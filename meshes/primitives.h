@@ -48,8 +48,15 @@ struct Primitive {
 /// "box", "sphere", "cylinder" or "cone".
 std::string PrimitiveName(const Shape& shape);
 
-/// True when every dimension is finite and > 0 (cone: radii >= 0, not both 0; height > 0).
-/// On false, `*error` (if not null) names the bad field, e.g. "cylinder height must be > 0".
+/// Range of every primitive dimension [m] (box sizes, radii, heights): 1 um to 1 km. Beyond it
+/// the derived quantities over- or underflow (box:1e308,1e308,1e308 has torque_scale inf; rays
+/// aimed at sphere:1e200 or cylinder:1e-200,1e-200 miss), and no hand grasps such an object.
+inline constexpr double kMinPrimitiveSize = 1e-6;
+inline constexpr double kMaxPrimitiveSize = 1e3;
+
+/// True when every dimension is finite and in [kMinPrimitiveSize, kMaxPrimitiveSize] (cone radii
+/// may also be 0, not both). On false, `*error` (if not null) names the bad field, e.g.
+/// "cylinder height must be between 1e-06 and 1000 m (got 0)".
 bool IsValidShape(const Shape& shape, std::string* error);
 
 /// @brief Parses a contract §4 spec: `box:sx,sy,sz`, `sphere:r`, `cylinder:r,h`,

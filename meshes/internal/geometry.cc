@@ -128,8 +128,10 @@ TriangleMesh ConvexHull(const Eigen::Matrix3Xd& points, const char* what) {
   try {
     qhull.runQhull("", 3, static_cast<int>(points.cols()), points.data(), "Qt");
   } catch (const std::exception& e) {
+    // Qhull's message runs over dozens of lines (options, round-off, advice): keep its first.
+    const std::string message = e.what();
     throw std::invalid_argument(std::string(what) + ": convex hull failed (flat or degenerate " +
-                                "points?): " + e.what());
+                                "points?): " + message.substr(0, message.find('\n')));
   }
   std::vector<int> remap(points.cols(), -1);
   std::vector<Eigen::Vector3d> verts;

@@ -21,6 +21,9 @@ trigrasp_test(cli_output_files_reliability_test
   SOURCES output_files_reliability_test.cc ${TRIGRASP_SOURCE_ROOT}/cli/common.cc
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(cli_output_files_reliability_test trigrasp)
+trigrasp_test(cli_bad_input_reliability_test SOURCES bad_input_reliability_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(cli_bad_input_reliability_test trigrasp)
 
 # meshes engineer (issue 3): `trigrasp info` and `trigrasp fit` (contract §4, §6).
 trigrasp_test(cli_meshes_commands_test SOURCES meshes_commands_test.cc

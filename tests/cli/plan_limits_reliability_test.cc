@@ -86,9 +86,10 @@ TEST(PlanLimits, SingleFlatTriangleIsAnErrorOrUnreachable) {
   ScratchDir dir("plan_triangle");
   WriteAll(dir / "triangle.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n");
   const RunResult r = RunTrigrasp(dir, "plan " + (dir / "triangle.obj") + " --time-limit-ms 2000");
-  // (The message does not name the file yet: "FitPrimitive: convex hull needs at least 4
-  // points, got 3" — reported in the issue 9 note.)
   ExpectErrorOrUnreachable(r);
+  if (r.exit_code == 2) {
+    EXPECT_NE(r.err.find("triangle.obj"), std::string::npos) << r.err;
+  }
   EXPECT_LT(r.wall_s, 1.1 * 2.0 + kStartupAllowanceS);
 }
 

@@ -6,10 +6,8 @@
 // PrimitiveSpec, and its tessellation and object have finite coordinates, center, torque scale,
 // ray hits and signed distances.
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -61,16 +59,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   TRIGRASP_FUZZ_CHECK(SameShape(primitive.shape, again.shape));
   TRIGRASP_FUZZ_CHECK(primitive.X_OP.isApprox(Eigen::Isometry3d::Identity()));
 
-  // The object the planner would build (resolution 8 keeps each run cheap); it may be refused
-  // with invalid_argument, and if accepted every derived quantity must be finite. Only sizes
-  // from 1 um to 1 km: beyond them the parser accepts specs (e.g. sphere:1e200) whose objects
-  // overflow — reported to the lead (issue 9 note), not re-found on every run.
-  double smallest = std::numeric_limits<double>::infinity(), largest = 0;
+  // Every accepted dimension is in the documented range (primitives.h: 1 um to 1 km; cone radii
+  // may be 0).
   for (double v : Dimensions(primitive.shape)) {
-    if (v > 0) smallest = std::min(smallest, v);
-    largest = std::max(largest, v);
+    TRIGRASP_FUZZ_CHECK(v == 0 || (v >= trigrasp::meshes::kMinPrimitiveSize &&
+                                   v <= trigrasp::meshes::kMaxPrimitiveSize));
   }
-  if (!(smallest >= 1e-6 && largest <= 1e3)) return 0;
+  // The object the planner would build (resolution 8 keeps each run cheap); it may be refused
+  // with invalid_argument, and if accepted every derived quantity must be finite.
   try {
     const auto object = trigrasp::meshes::ObjectModel::FromPrimitive(primitive, spec, 8);
     TRIGRASP_FUZZ_CHECK(object.mesh().vertices.allFinite());

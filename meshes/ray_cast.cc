@@ -14,9 +14,13 @@
 namespace trigrasp::meshes {
 
 // Everything a hit needs about its triangle in one cache-aligned record (3 lines instead of ~7
-// scattered loads): vertices, unit face normal, corner normals.
+// scattered loads; the lines are independent loads, so one hit costs about one cache-miss
+// latency): vertex 0 and the two edges for the double-precision Moller-Trumbore refinement,
+// the unit face normal and the corner normals.
 struct alignas(64) PackedTriangle {
-  double v[9];
+  double v0[3];
+  double e1[3];  // v1 - v0
+  double e2[3];  // v2 - v0
   double n[3];
   double corner[9];
 };
@@ -26,40 +30,27 @@ struct MeshRayCaster::Impl {
   internal::MeshNormals normals;
   std::vector<PackedTriangle> packed;
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene scene = nullptr;  // robust (watertight) traversal
+  RTCScene fast = nullptr;   // default traversal; only for closed meshes (see CastRay)
+  Eigen::Vector3d lo, hi;    // bounding box of the vertices
 
   Impl() = default;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   ~Impl() {
+    if (fast != nullptr) rtcReleaseScene(fast);
     if (scene != nullptr) rtcReleaseScene(scene);
     if (device != nullptr) rtcReleaseDevice(device);
   }
 };
 
-MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
-  ValidateMesh(mesh, "MeshRayCaster");
-  auto impl = std::make_shared<Impl>();
-  impl->mesh = mesh;
-  impl->normals = internal::ComputeMeshNormals(mesh, kSmoothNormalCreaseAngle);
-  impl->packed.resize(mesh.num_triangles());
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    PackedTriangle& p = impl->packed[t];
-    for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) {
-        p.v[3 * k + c] = mesh.vertices(c, mesh.triangles(k, t));
-        p.corner[3 * k + c] = impl->normals.corner(c, 3 * t + k);
-      }
-      p.n[k] = impl->normals.face(k, t);
-    }
-  }
-  // One build thread: the machine is shared and a 16k-triangle build takes milliseconds.
-  impl->device = rtcNewDevice("threads=1");
-  if (impl->device == nullptr) throw std::runtime_error("MeshRayCaster: rtcNewDevice failed");
-  impl->scene = rtcNewScene(impl->device);
-  rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+namespace {
+
+RTCScene BuildScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags flags) {
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneFlags(scene, flags);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.num_vertices()));
   for (int i = 0; i < mesh.num_vertices(); ++i) {
@@ -72,9 +63,95 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k) idx[3 * t + k] = static_cast<unsigned>(mesh.triangles(k, t));
   }
   rtcCommitGeometry(geom);
-  rtcAttachGeometry(impl->scene, geom);
+  rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
-  rtcCommitScene(impl->scene);
+  rtcCommitScene(scene);
+  return scene;
+}
+
+// Closed for the parity argument of CastRay: every edge (by vertex index) used by exactly two
+// triangles in opposite directions, except for the edges of zero-area cracks, i.e. cycles of
+// unpaired edges around no area: the loader judges topology before dropping zero-area triangles,
+// and dropping a sliver (a, b, c) with b on a-c leaves the unpaired cycle a-c-b-a (024_bowl and
+// 025_mug have such slivers). A ray can slip through such a crack in either traversal; the parity
+// check then sends it to the robust pass, which is all the fast pass has to preserve.
+bool IsClosed(const TriangleMesh& mesh) {
+  std::vector<std::pair<int, int>> directed;
+  directed.reserve(3 * mesh.num_triangles());
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
+      if (a == b) return false;
+      directed.emplace_back(a, b);
+    }
+  }
+  std::sort(directed.begin(), directed.end());
+  std::vector<std::pair<int, int>> unpaired;
+  for (size_t i = 0; i < directed.size(); ++i) {
+    if (i + 1 < directed.size() && directed[i + 1] == directed[i]) return false;  // used twice
+    const std::pair<int, int> reverse(directed[i].second, directed[i].first);
+    if (!std::binary_search(directed.begin(), directed.end(), reverse)) {
+      unpaired.push_back(directed[i]);
+    }
+  }
+  // Unpaired edges (sorted by start vertex): each start at most once, then follow the cycles.
+  for (size_t i = 0; i + 1 < unpaired.size(); ++i) {
+    if (unpaired[i].first == unpaired[i + 1].first) return false;
+  }
+  std::vector<char> used(unpaired.size(), 0);
+  auto next = [&](int from) -> size_t {
+    const auto it = std::lower_bound(unpaired.begin(), unpaired.end(), std::make_pair(from, -1));
+    return it != unpaired.end() && it->first == from ? static_cast<size_t>(it - unpaired.begin())
+                                                     : unpaired.size();
+  };
+  for (size_t i = 0; i < unpaired.size(); ++i) {
+    if (used[i]) continue;
+    const Eigen::Vector3d p0 = mesh.vertices.col(unpaired[i].first);
+    Eigen::Vector3d area = Eigen::Vector3d::Zero();
+    double perimeter = 0;
+    size_t j = i;
+    while (j < unpaired.size() && !used[j]) {
+      used[j] = 1;
+      const Eigen::Vector3d a = mesh.vertices.col(unpaired[j].first);
+      const Eigen::Vector3d b = mesh.vertices.col(unpaired[j].second);
+      area += (a - p0).cross(b - p0);
+      perimeter += (b - a).norm();
+      j = next(unpaired[j].second);
+    }
+    if (j != i) return false;  // not a cycle back to its start
+    if (!(area.norm() <= 1e-9 * perimeter * perimeter)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
+  ValidateMesh(mesh, "MeshRayCaster");
+  auto impl = std::make_shared<Impl>();
+  impl->mesh = mesh;
+  impl->normals = internal::ComputeMeshNormals(mesh, kSmoothNormalCreaseAngle);
+  impl->packed.resize(mesh.num_triangles());
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    PackedTriangle& p = impl->packed[t];
+    const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
+    const Eigen::Vector3d e1 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(1, t))) - a;
+    const Eigen::Vector3d e2 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(2, t))) - a;
+    for (int c = 0; c < 3; ++c) {
+      p.v0[c] = a[c];
+      p.e1[c] = e1[c];
+      p.e2[c] = e2[c];
+      p.n[c] = impl->normals.face(c, t);
+      for (int k = 0; k < 3; ++k) p.corner[3 * k + c] = impl->normals.corner(c, 3 * t + k);
+    }
+  }
+  // One build thread: the machine is shared and a 16k-triangle build takes milliseconds.
+  impl->device = rtcNewDevice("threads=1");
+  if (impl->device == nullptr) throw std::runtime_error("MeshRayCaster: rtcNewDevice failed");
+  impl->scene = BuildScene(impl->device, mesh, RTC_SCENE_FLAG_ROBUST);
+  impl->lo = mesh.vertices.rowwise().minCoeff();
+  impl->hi = mesh.vertices.rowwise().maxCoeff();
+  if (IsClosed(mesh)) impl->fast = BuildScene(impl->device, mesh, RTC_SCENE_FLAG_NONE);
   if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) {
     throw std::runtime_error("MeshRayCaster: Embree scene build failed");
   }
@@ -91,45 +168,84 @@ Eigen::Vector3d MeshRayCaster::SmoothNormal(int triangle, const Eigen::Vector2d&
   return internal::InterpolateCornerNormals(impl_->normals, triangle, bc);
 }
 
-std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
-                                             const Eigen::Vector3d& dir, double t_max) const {
-  const double len = dir.norm();
-  if (!(len > 0) || !std::isfinite(len) || !origin.allFinite() || !(t_max >= 0)) {
-    return std::nullopt;
-  }
-  const Eigen::Vector3d d = dir / len;
+namespace {
+
+void Intersect(RTCScene scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& d, float tfar,
+               RTCRayHit* rh) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(origin.x());
-  rh.ray.org_y = static_cast<float>(origin.y());
-  rh.ray.org_z = static_cast<float>(origin.z());
-  rh.ray.dir_x = static_cast<float>(d.x());
-  rh.ray.dir_y = static_cast<float>(d.y());
-  rh.ray.dir_z = static_cast<float>(d.z());
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::isfinite(t_max) ? static_cast<float>(t_max) * (1 + 1e-6f) + 1e-9f
-                                     : std::numeric_limits<float>::infinity();
-  rh.ray.mask = static_cast<unsigned>(-1);  // Debian's Embree has ray masks enabled
-  rh.ray.time = 0.0f;
-  rh.ray.flags = 0;
-  rh.ray.id = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  rh->ray.org_x = static_cast<float>(origin.x());
+  rh->ray.org_y = static_cast<float>(origin.y());
+  rh->ray.org_z = static_cast<float>(origin.z());
+  rh->ray.dir_x = static_cast<float>(d.x());
+  rh->ray.dir_y = static_cast<float>(d.y());
+  rh->ray.dir_z = static_cast<float>(d.z());
+  rh->ray.tnear = 0.0f;
+  rh->ray.tfar = tfar;
+  rh->ray.mask = static_cast<unsigned>(-1);  // Debian's Embree has ray masks enabled
+  rh->ray.time = 0.0f;
+  rh->ray.flags = 0;
+  rh->ray.id = 0;
+  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &context, rh);
+}
 
-  // Refine in double precision against the hit triangle's plane (Embree works in float).
+}  // namespace
+
+std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
+                                             const Eigen::Vector3d& dir, double t_max) const {
+  const double len2 = dir.squaredNorm();
+  if (!(len2 > 0) || !std::isfinite(len2) || !origin.allFinite() || !(t_max >= 0)) {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d d = dir * (1 / std::sqrt(len2));
+  const float tfar = std::isfinite(t_max) ? static_cast<float>(t_max) * (1 + 1e-6f) + 1e-9f
+                                          : std::numeric_limits<float>::infinity();
+  RTCRayHit rh;
+  const PackedTriangle* pt = nullptr;
+  const bool outside_box =
+      (origin.array() < impl_->lo.array()).any() || (origin.array() > impl_->hi.array()).any();
+  // First pass: Embree's default (faster, not watertight) traversal, for closed meshes and an
+  // origin outside the bounding box, i.e. outside the surface. Along such a ray the crossings of a
+  // closed, consistently oriented surface alternate front / back starting with a front face, so a
+  // ray that slipped through a shared edge shows up as a back-face hit (or, after two slips, a
+  // miss): only a front-face hit is accepted, anything else is cast again robustly. The first
+  // pass ignores t_max so that a slip before t_max cannot turn into a miss. (Self-intersecting
+  // parts, e.g. 025_mug's 6 crossing pairs, break the alternation only inside their overlap.)
+  if (impl_->fast != nullptr && outside_box) {
+    Intersect(impl_->fast, origin, d, std::numeric_limits<float>::infinity(), &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    pt = &impl_->packed[rh.hit.primID];
+    // A front face: its outward normal points against the ray.
+    if (!(Eigen::Map<const Eigen::Vector3d>(pt->n).dot(d) < 0)) pt = nullptr;
+  }
+  if (pt == nullptr) {
+    Intersect(impl_->scene, origin, d, tfar, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    pt = &impl_->packed[rh.hit.primID];
+  }
+
+  // Refine in double precision: Moller-Trumbore on the one hit triangle (Embree works in float
+  // on float vertices), one division. Kept only when it agrees with Embree's t (a ray grazing the
+  // triangle's plane keeps Embree's values).
   const int tri = static_cast<int>(rh.hit.primID);
-  const PackedTriangle& pt = impl_->packed[tri];
-  const Eigen::Map<const Eigen::Vector3d> a(pt.v), b(pt.v + 3), c(pt.v + 6);
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double denom = n.dot(d);
+  const Eigen::Map<const Eigen::Vector3d> v0(pt->v0), e1(pt->e1), e2(pt->e2);
+  const Eigen::Vector3d pv = d.cross(e2);
+  const double det = e1.dot(pv);
   double t = rh.ray.tfar;
-  if (std::abs(denom) > 1e-12 * n.norm()) {
-    const double t_plane = n.dot(a - origin) / denom;
-    if (std::abs(t_plane - t) <= 1e-4 * (1 + t)) t = t_plane;
+  double u = rh.hit.u, v = rh.hit.v;
+  if (std::abs(det) > 1e-12 * e1.squaredNorm() * e2.norm()) {
+    const double inv_det = 1 / det;
+    const Eigen::Vector3d s = origin - v0;
+    const Eigen::Vector3d qv = s.cross(e1);
+    const double t_mt = e2.dot(qv) * inv_det;
+    if (std::abs(t_mt - t) <= 1e-4 * (1 + t)) {
+      t = t_mt;
+      u = s.dot(pv) * inv_det;
+      v = d.dot(qv) * inv_det;
+    }
   }
   if (t > t_max || t < 0) {
     if (t > t_max && t <= t_max * (1 + 1e-6) + 1e-9) {
@@ -140,28 +256,22 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
       return std::nullopt;
     }
   }
-  RayHit hit;
+  // Barycentrics (u for vertex 1, v for vertex 2) clamped to the triangle.
+  u = std::clamp(u, 0.0, 1.0);
+  v = std::clamp(v, 0.0, 1.0 - u);
+  std::optional<RayHit> out(std::in_place);
+  RayHit& hit = *out;
   hit.t = t;
   hit.p_OH = origin + t * d;
   hit.triangle = tri;
-  // Barycentrics of the refined point (u for vertex 1, v for vertex 2), clamped to the triangle.
-  const double nn = n.squaredNorm();
-  double u = rh.hit.u, v = rh.hit.v;
-  if (nn > 0) {
-    const Eigen::Vector3d ap = hit.p_OH - a;
-    u = n.dot(ap.cross(c - a)) / nn;
-    v = n.dot((b - a).cross(ap)) / nn;
-    u = std::clamp(u, 0.0, 1.0);
-    v = std::clamp(v, 0.0, 1.0 - u);
-  }
   hit.barycentric = Eigen::Vector2d(u, v);
-  hit.face_normal = Eigen::Map<const Eigen::Vector3d>(pt.n);
-  const Eigen::Vector3d sn = (1 - u - v) * Eigen::Map<const Eigen::Vector3d>(pt.corner) +
-                             u * Eigen::Map<const Eigen::Vector3d>(pt.corner + 3) +
-                             v * Eigen::Map<const Eigen::Vector3d>(pt.corner + 6);
-  const double sl = sn.norm();
-  hit.smooth_normal = sl > 0 ? Eigen::Vector3d(sn / sl) : hit.face_normal;
-  return hit;
+  hit.face_normal = Eigen::Map<const Eigen::Vector3d>(pt->n);
+  const Eigen::Vector3d sn = (1 - u - v) * Eigen::Map<const Eigen::Vector3d>(pt->corner) +
+                             u * Eigen::Map<const Eigen::Vector3d>(pt->corner + 3) +
+                             v * Eigen::Map<const Eigen::Vector3d>(pt->corner + 6);
+  const double sl2 = sn.squaredNorm();
+  hit.smooth_normal = sl2 > 0 ? Eigen::Vector3d(sn * (1 / std::sqrt(sl2))) : hit.face_normal;
+  return out;
 }
 
 }  // namespace trigrasp::meshes

@@ -1,6 +1,7 @@
 // Ray casting and signed-distance throughput on the bundled YCB scans (one thread), and the
 // cost of FitPrimitive. Run: build/benchmarks/meshes/meshes_benchmark
 #include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -35,14 +36,16 @@ Rays MakeRays(const ObjectModel& o, int n) {
   Rays r;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d u = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-    const Eigen::Vector3d target = o.center() + 0.25 * o.torque_scale() * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d target =
+        o.center() + 0.25 * o.torque_scale() * Eigen::Vector3d(g(rng), g(rng), g(rng));
     r.origin.push_back(o.center() + 2 * o.torque_scale() * u);
     r.dir.push_back(target - r.origin.back());
   }
   return r;
 }
 
-[[gnu::noinline]] bool Cast(const ObjectModel& o, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
+[[gnu::noinline]] bool Cast(const ObjectModel& o, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& d) {
   return o.CastRay(p, d).has_value();
 }
 
@@ -57,9 +60,77 @@ void BM_CastRay(benchmark::State& state) {
     i = (i + 1) & 4095;
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(name + " hit " + std::to_string(100 * hits / std::max<long>(1, state.iterations())) + "%");
+  state.SetLabel(name + " hit " +
+                 std::to_string(100 * hits / std::max<long>(1, state.iterations())) + "%");
 }
 BENCHMARK(BM_CastRay)->DenseRange(0, 23)->MinTime(0.2);
+
+// The ceiling: Embree's rtcIntersect1 alone on the same rays and mesh (float rays prepared
+// outside the loop, no refinement, no normals), in a scene built like MeshRayCaster's: arg 1 = 0
+// default traversal (MeshRayCaster's first pass on closed meshes), 1 = RTC_SCENE_FLAG_ROBUST.
+void BM_EmbreeIntersect1(benchmark::State& state) {
+  const std::string name = YcbNames()[state.range(0)];
+  const ObjectModel o = LoadObject(name);
+  const TriangleMesh& mesh = o.mesh();
+  const Rays rays = MakeRays(o, 4096);
+  RTCDevice device = rtcNewDevice("threads=1");
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneFlags(scene, state.range(1) ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.num_vertices()));
+  for (int i = 0; i < mesh.num_vertices(); ++i) {
+    for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices(k, i));
+  }
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.num_triangles()));
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    for (int k = 0; k < 3; ++k) idx[3 * t + k] = static_cast<unsigned>(mesh.triangles(k, t));
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene);
+  std::vector<RTCRayHit> prepared(4096);
+  for (int i = 0; i < 4096; ++i) {
+    const Eigen::Vector3f p = rays.origin[i].cast<float>(),
+                          d = rays.dir[i].normalized().cast<float>();
+    RTCRayHit& rh = prepared[i];
+    rh.ray = {p.x(),
+              p.y(),
+              p.z(),
+              0.0f,
+              d.x(),
+              d.y(),
+              d.z(),
+              0.0f,
+              std::numeric_limits<float>::infinity(),
+              static_cast<unsigned>(-1),
+              0,
+              0};
+    rh.hit.geomID = rh.hit.primID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  }
+  size_t i = 0;
+  long hits = 0;
+  for (auto _ : state) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh = prepared[i];
+    rtcIntersect1(scene, &context, &rh);
+    hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    i = (i + 1) & 4095;
+  }
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(name + (state.range(1) ? " robust" : " default") + " hit " +
+                 std::to_string(100 * hits / std::max<long>(1, state.iterations())) + "%");
+}
+BENCHMARK(BM_EmbreeIntersect1)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 23, 1), {0, 1}})
+    ->MinTime(0.2);
 
 void BM_CastRayPrimitive(benchmark::State& state) {
   const ObjectModel o = LoadObject("cylinder:0.03,0.12");
@@ -86,7 +157,8 @@ void BM_SignedDistance(benchmark::State& state) {
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k < 4096; ++k) {
     const int v = static_cast<int>(rng() % o.mesh().num_vertices());
-    pts.push_back(Eigen::Vector3d(o.mesh().vertices.col(v)) + Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    pts.push_back(Eigen::Vector3d(o.mesh().vertices.col(v)) +
+                  Eigen::Vector3d(g(rng), g(rng), g(rng)));
   }
   size_t i = 0;
   for (auto _ : state) {

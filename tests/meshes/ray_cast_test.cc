@@ -4,10 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "meshes/object_model.h"
 #include "meshes/primitives.h"
 #include "meshes/signed_distance.h"
 #include "tests/meshes/test_util.h"
@@ -134,6 +138,89 @@ TEST(MeshRayCasterTest, MatchesBruteForceOnAYcbScan) {
     EXPECT_NEAR(hit->t, *brute, 1e-9);  // double-precision refinement on the same triangle
     // The hit lies on the surface for the independent distance field too.
     EXPECT_LT(std::abs(field.SignedDistance(hit->p_OH).distance), 1e-9);
+  }
+}
+
+// Rays aimed exactly at points of shared edges (float-rounded, so they pass within ~1e-8 m of the
+// edge on either side), crossing both triangles transversally, must hit at or before the edge:
+// none may slip through the crack between the two triangles. With Embree's default traversal
+// alone (no parity check, no robust pass) 3-11 % of the rays from outside and 0.5-4 % of those
+// from inside slip through on the closed meshes below (checked by disabling the check while
+// writing this test), so the zero counts are a real check.
+// Points within 1 % of an edge's length of a vertex are excluded: there even Embree's robust mode
+// misses ~0.5 % of rays aimed exactly at a vertex (see README, ray casting).
+int CountEdgeLeaks(const MeshRayCaster& caster, bool from_inside, int rays, std::mt19937_64* rng) {
+  const TriangleMesh& m = caster.mesh();
+  std::map<std::pair<int, int>, int> by_edge;  // directed edge -> its triangle
+  for (int t = 0; t < m.num_triangles(); ++t) {
+    for (int k = 0; k < 3; ++k) by_edge[{m.triangles(k, t), m.triangles((k + 1) % 3, t)}] = t;
+  }
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> s01(0.01, 0.99);
+  int leaks = 0, cast = 0;
+  while (cast < rays) {
+    const int t = static_cast<int>((*rng)() % m.num_triangles());
+    const int k = static_cast<int>((*rng)() % 3);
+    const int a = m.triangles(k, t), b = m.triangles((k + 1) % 3, t);
+    const auto other = by_edge.find({b, a});
+    if (other == by_edge.end()) continue;  // a boundary or sliver-crack edge
+    const Eigen::Vector3d n1 = caster.FaceNormal(t), n2 = caster.FaceNormal(other->second);
+    const Eigen::Vector3d inward = -(n1 + n2).normalized();
+    Eigen::Vector3d d = (inward + 0.5 * Eigen::Vector3d(n(*rng), n(*rng), n(*rng))).normalized();
+    if (from_inside) d = -d;
+    // Transversal through both triangles (20 % of the direction along each normal at least).
+    const double sign = from_inside ? 1 : -1;
+    if (!(sign * d.dot(n1) > 0.2 && sign * d.dot(n2) > 0.2)) continue;
+    const Eigen::Vector3d pa = m.vertices.col(a), pb = m.vertices.col(b);
+    const Eigen::Vector3d target = pa + s01(*rng) * (pb - pa);
+    // From outside: 0.5 m away (outside the bounding box). From inside: 0.1 mm under the edge.
+    const double reach = from_inside ? 1e-4 : 0.5;
+    const auto hit = caster.CastRay(target - reach * d, d);
+    ++cast;
+    // At or before the edge; 1e-9 m covers the double refinement on the neighbouring plane.
+    if (!hit || hit->t > reach + 1e-9) ++leaks;
+  }
+  return leaks;
+}
+
+TEST(MeshRayCasterTest, RaysThroughSharedEdgesDoNotSlipThrough) {
+  std::mt19937_64 rng(5);
+  // Closed scans (025_mug also self-intersects; 024_bowl and 025_mug have zero-area slivers
+  // dropped at load), a closed box tessellation, and an open one (a triangle removed).
+  std::vector<std::pair<std::string, MeshRayCaster>> casters;
+  for (const char* name : {"013_apple", "024_bowl", "025_mug"}) {
+    casters.emplace_back(name, LoadObject(name).ray_caster());
+  }
+  Primitive box;
+  box.shape = Box{Eigen::Vector3d(0.1, 0.06, 0.04)};
+  box.X_OP = testing::RandomPose(rng);
+  TriangleMesh closed_box = Tessellate(box, 8);
+  casters.emplace_back("box", MeshRayCaster(closed_box));
+  TriangleMesh open_box = closed_box;
+  open_box.triangles.conservativeResize(3, open_box.num_triangles() - 1);
+  casters.emplace_back("open box", MeshRayCaster(open_box));
+  for (const auto& [name, caster] : casters) {
+    EXPECT_EQ(CountEdgeLeaks(caster, false, 5000, &rng), 0) << name << ", rays from outside";
+    EXPECT_EQ(CountEdgeLeaks(caster, true, 5000, &rng), 0) << name << ", rays from inside";
+  }
+}
+
+TEST(MeshRayCasterTest, RayLengthLimitOnAClosedScan) {
+  // The fast first pass on closed meshes ignores t_max; the limit must still apply exactly.
+  const ObjectModel apple = LoadObject("013_apple");
+  const MeshRayCaster& caster = apple.ray_caster();
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const Eigen::Vector3d origin = apple.center() - 0.3 * dir;
+    const auto full = caster.CastRay(origin, dir);
+    ASSERT_TRUE(full);  // aimed at the centre of a closed scan
+    EXPECT_FALSE(caster.CastRay(origin, dir, full->t * (1 - 1e-5)));
+    const auto limited = caster.CastRay(origin, dir, full->t * (1 + 1e-5));
+    ASSERT_TRUE(limited);
+    EXPECT_EQ(limited->t, full->t);  // same triangle, same refinement
+    EXPECT_EQ(limited->triangle, full->triangle);
   }
 }
 

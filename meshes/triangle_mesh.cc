@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -157,16 +159,115 @@ TriangleMesh ReadBinaryStl(const std::string& data) {
   return JoinIdenticalCorners(corners);
 }
 
+// Byte size of a PLY scalar type (0: unknown).
+int PlyTypeSize(const std::string& type) {
+  static const std::map<std::string, int> kSizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = kSizes.find(type);
+  return it == kSizes.end() ? 0 : it->second;
+}
+
+struct PlyProperty {
+  bool list = false;
+  std::string count_type, value_type;  // count_type only for lists
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Walks the body of a PLY with the header's layout, without interpreting values: every element
+// row must be present and every list count must be an integer that the rest of the file can hold.
+// assimp 5.2 takes list counts as given: a 351-byte ASCII file whose face count token
+// "1.444...4" it read as 74565404 took minutes and gigabytes (found by fuzz_mesh_ply,
+// tests/fuzz/crashes/mesh_ply/face_count_beyond_file_size.ply).
+void CheckPlyBody(const std::string& data, size_t begin, const std::string& format,
+                  const std::vector<PlyElement>& elements, const std::string& path) {
+  size_t pos = begin;
+  const size_t left_at_start = data.size() - begin;
+  for (const PlyElement& e : elements) {
+    if (e.count > 0 && e.properties.empty()) continue;  // rows without data take no bytes
+    if (e.count > left_at_start) {
+      Fail(path, "PLY element '" + e.name + "' has " + std::to_string(e.count) +
+                     " rows, more than the file's data holds (corrupt or truncated file)");
+    }
+    for (std::uint64_t row = 0; row < e.count; ++row) {
+      const auto truncated = [&]() {
+        Fail(path, "PLY data ends in element '" + e.name + "' row " + std::to_string(row) +
+                       " (truncated file?)");
+      };
+      for (const PlyProperty& p : e.properties) {
+        if (format == "ascii") {
+          // Next whitespace-separated token.
+          const auto token = [&]() {
+            while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+            if (pos >= data.size()) truncated();
+            const size_t start = pos;
+            while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos]))) {
+              ++pos;
+            }
+            return std::string_view(data).substr(start, pos - start);
+          };
+          const std::string_view first = token();
+          if (!p.list) continue;
+          std::uint64_t n = 0;
+          if (first.empty() || first.size() > 18 ||
+              first.find_first_not_of("0123456789") != std::string_view::npos) {
+            Fail(path, "PLY element '" + e.name + "' row " + std::to_string(row) +
+                           ": list count '" + std::string(first.substr(0, 40)) +
+                           "' is not a non-negative integer");
+          }
+          for (char c : first) n = 10 * n + static_cast<std::uint64_t>(c - '0');
+          // Each value takes at least two bytes (a digit and a separator) but the last.
+          if (n > (data.size() - pos + 1) / 2) truncated();
+          for (std::uint64_t k = 0; k < n; ++k) token();
+        } else {
+          const bool big = format == "binary_big_endian";
+          if (!p.list) {
+            const size_t size = static_cast<size_t>(PlyTypeSize(p.value_type));
+            if (data.size() - pos < size) truncated();
+            pos += size;
+            continue;
+          }
+          const int count_size = PlyTypeSize(p.count_type);
+          if (p.count_type.find("float") != std::string::npos || p.count_type == "double") {
+            Fail(path, "PLY list count type '" + p.count_type + "' is not an integer type");
+          }
+          if (data.size() - pos < static_cast<size_t>(count_size)) truncated();
+          std::uint64_t n = 0;
+          for (int k = 0; k < count_size; ++k) {
+            const auto byte =
+                static_cast<unsigned char>(data[pos + (big ? k : count_size - 1 - k)]);
+            n = (n << 8) | byte;
+          }
+          const bool is_signed = p.count_type[0] != 'u';
+          if (is_signed && count_size < 8 && (n >> (8 * count_size - 1)) != 0) {
+            Fail(path, "PLY element '" + e.name + "' row " + std::to_string(row) +
+                           ": negative list count");
+          }
+          pos += static_cast<size_t>(count_size);
+          const std::uint64_t value_size = static_cast<std::uint64_t>(PlyTypeSize(p.value_type));
+          if (n > (data.size() - pos) / value_size) truncated();
+          pos += static_cast<size_t>(n * value_size);
+        }
+      }
+    }
+  }
+}
+
 // assimp 5.2 loops forever on a PLY header that never ends (a truncated file) or that has a line
 // it does not know (e.g. "property flo$at y"); found by tests/fuzz (fuzz_mesh_ply,
-// tests/fuzz/crashes/mesh_ply/). So the header is checked line by line before assimp reads it.
+// tests/fuzz/crashes/mesh_ply/). So the header is checked line by line before assimp reads it,
+// and the body is walked with the header's layout (CheckPlyBody).
 void CheckPlyHeader(const std::string& data, const std::string& path) {
-  static const std::set<std::string> kTypes = {
-      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
-      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::istringstream in(data);
   std::string line;
   int number = 0;
+  std::string format;
+  std::vector<PlyElement> elements;
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -181,20 +282,36 @@ void CheckPlyHeader(const std::string& data, const std::string& path) {
       continue;
     }
     if (w.empty()) bad("empty line");
-    if (w[0] == "end_header" && w.size() == 1) return;
+    if (w[0] == "end_header" && w.size() == 1) {
+      if (format.empty()) bad("end_header before the format line");
+      const std::streamoff body = in.tellg();
+      CheckPlyBody(data, body < 0 ? data.size() : static_cast<size_t>(body), format, elements,
+                   path);
+      return;
+    }
     if (w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "format") {
       if (w.size() != 3 ||
           (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
         bad("bad format line");
       }
+      format = w[1];
     } else if (w[0] == "element") {
-      if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos) {
+      if (w.size() != 3 || w[2].empty() || w[2].size() > 18 ||
+          w[2].find_first_not_of("0123456789") != std::string::npos) {
         bad("expected 'element NAME COUNT'");
       }
+      elements.push_back({w[1], std::stoull(w[2]), {}});
     } else if (w[0] == "property") {
-      const bool list = w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) && kTypes.count(w[3]);
-      if (!list && !(w.size() == 3 && kTypes.count(w[1]))) bad("bad property line");
+      const bool list =
+          w.size() == 5 && w[1] == "list" && PlyTypeSize(w[2]) > 0 && PlyTypeSize(w[3]) > 0;
+      if (!list && !(w.size() == 3 && PlyTypeSize(w[1]) > 0)) bad("bad property line");
+      if (elements.empty()) bad("property before any element");
+      PlyProperty p;
+      p.list = list;
+      p.count_type = list ? w[2] : "";
+      p.value_type = list ? w[3] : w[1];
+      elements.back().properties.push_back(p);
     } else {
       bad("unknown keyword '" + w[0] + "'");
     }
@@ -211,6 +328,11 @@ TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
   // tests/fuzz/crashes/mesh_ply/). Polygons are fan-triangulated below, points and lines skipped.
   const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) Fail(path, std::string("cannot parse: ") + importer.GetErrorString());
+  // Every face index takes at least one byte of the file, so more indices than bytes means a
+  // corrupt count (CheckPlyBody already rejects those for PLY; this guards the fan below).
+  std::error_code size_error;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, size_error);
+  std::uintmax_t indices = 0;
   std::vector<double> v;
   std::vector<int> f;
   std::vector<double> corners;
@@ -225,6 +347,12 @@ TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
     for (unsigned i = 0; i < mesh->mNumFaces; ++i) {
       const aiFace& face = mesh->mFaces[i];
       if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;  // point, line, empty
+      indices += face.mNumIndices;
+      if (!size_error && indices > file_bytes) {
+        Fail(path, "face " + std::to_string(i) + " has " + std::to_string(face.mNumIndices) +
+                       " indices, more than the file's " + std::to_string(file_bytes) +
+                       " bytes hold (corrupt face data)");
+      }
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) Fail(path, "face index out of range");
       }

@@ -8,3 +8,5 @@ endforeach()
 # Work budget of the self-intersection check (issue 9, reliability).
 trigrasp_test(meshes_self_intersection_budget_reliability_test
   SOURCES self_intersection_budget_reliability_test.cc DEPS trigrasp::meshes)
+trigrasp_test(meshes_ply_body_reliability_test SOURCES ply_body_reliability_test.cc
+  DEPS trigrasp::meshes)

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "meshes/internal/geometry.h"
@@ -78,19 +81,29 @@ TEST(SelfIntersectionBudget, HugePileOfOverlappingTrianglesStopsAndSaysAtLeast) 
   EXPECT_LT(capped.work, budget + 3000);
 }
 
-TEST(SelfIntersectionBudget, FuzzReproducersReportALowerBound) {
-  // tests/fuzz/crashes/mesh_ply/face_with_{4057,5005}_indices_truncated.ply: fan triangles of a
-  // truncated face, all degenerate (dropped) but analysed first; > 60 s under ASan before.
-  for (const char* name :
-       {"face_with_4057_indices_truncated.ply", "face_with_5005_indices_truncated.ply"}) {
-    MeshLoadOptions options;
-    options.scale = 1;  // a few-mm object: skip the unit check, which is not under test
-    MeshLoadReport r;
-    LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/tests/fuzz/crashes/mesh_ply/" + name, options,
-             &r);
-    EXPECT_FALSE(r.self_intersections_complete) << name;
-    EXPECT_GT(r.degenerate_dropped, 4000) << name;
-  }
+TEST(SelfIntersectionBudget, PlyWithOneFaceOfFiveThousandIndicesLoadsAndSaysAtLeast) {
+  // The shape of the fuzz finding (tests/fuzz/crashes/mesh_ply/face_with_5005_indices_*.ply, now
+  // rejected earlier as truncated), as a valid file: one polygon of 5000 indices cycling over the
+  // corners of a 5 cm square fans into 4998 triangles (0, i, i+1) over the same square, whose
+  // boxes all overlap: ~1.25e7 triangle pairs, beyond the budget 1e6 + 200 * 4998.
+  std::ostringstream ply;
+  ply << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list ushort int vertex_indices\n"
+         "end_header\n0 0 0\n0.05 0 0\n0.05 0.05 0\n0 0.05 0\n5000";
+  for (int i = 0; i < 5000; ++i) ply << ' ' << i % 4;
+  ply << '\n';
+  const std::string path = ::testing::TempDir() + "/trigrasp_fan_5000.ply";
+  std::ofstream(path) << ply.str();
+  MeshLoadOptions options;
+  options.scale = 1;  // flat 5 cm square: skip the unit check, which is not under test
+  MeshLoadReport r;
+  LoadMesh(path, options, &r);
+  EXPECT_FALSE(r.self_intersections_complete);
+  EXPECT_FALSE(r.watertight);
+  bool found = false;
+  for (const auto& w : r.warnings) found |= w.rfind("at least ", 0) == 0;
+  EXPECT_TRUE(found);
+  std::remove(path.c_str());
 }
 
 }  // namespace

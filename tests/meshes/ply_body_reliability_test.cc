@@ -1,0 +1,133 @@
+// The PLY body is walked with the header's layout before assimp reads it (issue 9): assimp 5.2
+// takes list counts as given, and a 351-byte ASCII file whose count token it misread as
+// 74,565,404 took > 120 s and 14 GB in the release build (found by fuzz_mesh_ply). A corrupt or
+// truncated body is now an error naming the file; well-formed ASCII and binary files still load.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "meshes/triangle_mesh.h"
+
+namespace trigrasp::meshes {
+namespace {
+
+std::string Temp(const std::string& name) {
+  return ::testing::TempDir() + "/trigrasp_plybody_" + name;
+}
+
+// A 5 cm tetrahedron as PLY, face list counts of type `count_type`, in `format`.
+std::string TetPly(const std::string& format, const std::string& count_type = "uchar") {
+  std::string h = "ply\nformat " + format +
+                  " 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                  "property float z\nelement face 4\nproperty list " +
+                  count_type + " int vertex_indices\nend_header\n";
+  const float v[4][3] = {{0, 0, 0}, {0.05f, 0, 0}, {0, 0.05f, 0}, {0, 0, 0.05f}};
+  const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  if (format == "ascii") {
+    for (const auto& p : v) {
+      h += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    }
+    for (const auto& t : f) {
+      h += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+           "\n";
+    }
+    return h;
+  }
+  const bool big = format == "binary_big_endian";
+  auto put = [&](const void* p, int n) {
+    const char* c = static_cast<const char*>(p);
+    for (int k = 0; k < n; ++k) h += c[big ? n - 1 - k : k];  // this machine is little-endian
+  };
+  for (const auto& p : v) {
+    for (float x : p) put(&x, 4);
+  }
+  for (const auto& t : f) {
+    const std::uint32_t n = 3;
+    put(&n, count_type == "uchar" ? 1 : 4);
+    for (int i : t) put(&i, 4);
+  }
+  return h;
+}
+
+std::string Write(const std::string& name, const std::string& bytes) {
+  const std::string path = Temp(name);
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+void ExpectRejected(const std::string& path, const std::string& phrase) {
+  try {
+    LoadMesh(path);
+    ADD_FAILURE() << path << " loaded";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(phrase), std::string::npos) << what;
+  }
+  std::remove(path.c_str());
+}
+
+TEST(PlyBody, WellFormedAsciiAndBinaryFilesLoad) {
+  for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+    for (const std::string count_type : {"uchar", "uint"}) {
+      SCOPED_TRACE(format + " " + count_type);
+      const std::string path = Write("tet.ply", TetPly(format, count_type));
+      MeshLoadReport report;
+      const TriangleMesh m = LoadMesh(path, {}, &report);
+      EXPECT_EQ(m.num_triangles(), 4);
+      EXPECT_EQ(m.num_vertices(), 4);
+      EXPECT_TRUE(report.closed);
+      std::remove(path.c_str());
+    }
+  }
+}
+
+TEST(PlyBody, FuzzReproducerWithAMisreadListCountIsRejectedAtOnce) {
+  // tests/fuzz/crashes/mesh_ply/face_count_beyond_file_size.ply: the count token of face row 2
+  // is "4444444444444444444444444" (assimp wrapped it to 74,565,404 indices).
+  const std::string src = std::string(TRIGRASP_SOURCE_DIR) +
+                          "/tests/fuzz/crashes/mesh_ply/face_count_beyond_file_size.ply";
+  std::ifstream in(src, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(bytes.size(), 351u);
+  ExpectRejected(Write("misread.ply", bytes), "is not a non-negative integer");
+}
+
+TEST(PlyBody, CountsBeyondTheDataAreRejected) {
+  // Binary: a uint list count of 4e9 in a 160-byte file.
+  for (const std::string format : {"binary_little_endian", "binary_big_endian"}) {
+    std::string bytes = TetPly(format, "uint");
+    const size_t first_face = bytes.find("end_header\n") + 11 + 4 * 12;
+    const bool big = format == "binary_big_endian";
+    const std::uint32_t huge = 4000000000u;
+    for (int k = 0; k < 4; ++k) {
+      bytes[first_face + k] = static_cast<char>(huge >> (8 * (big ? 3 - k : k)));
+    }
+    ExpectRejected(Write("huge.ply", bytes), "PLY data ends in element 'face' row 0");
+  }
+  // ASCII: a face claiming 1,000,000 indices; an element claiming more rows than bytes.
+  std::string ascii = TetPly("ascii");
+  ascii.replace(ascii.rfind("\n3 "), 3, "\n1000000 ");
+  ExpectRejected(Write("ascii_count.ply", ascii), "PLY data ends in element 'face' row 3");
+  std::string rows = TetPly("ascii");
+  rows.replace(rows.find("element face 4"), 14, "element face 4000000000");
+  ExpectRejected(Write("rows.ply", rows), "4000000000 rows");
+}
+
+TEST(PlyBody, TruncatedBodiesAreRejected) {
+  for (const std::string format : {"ascii", "binary_little_endian"}) {
+    std::string bytes = TetPly(format);
+    bytes.resize(bytes.size() - 6);
+    ExpectRejected(Write("cut.ply", bytes), "PLY data ends in element 'face' row 3");
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::meshes

@@ -1,6 +1,9 @@
 #include "meshes/ray_cast.h"
 
 #include <embree3/rtcore.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -180,16 +183,25 @@ void Intersect(RTCScene scene, const Eigen::Vector3d& origin, const Eigen::Vecto
                RTCRayHit* rh) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+#if defined(__SSE2__)
+  // Origin + tnear and direction + time as two 16-byte stores: Embree loads them as vectors, and
+  // a vector load of four separate scalar stores cannot be forwarded (a stall of ~10 ns per ray).
+  _mm_store_ps(&rh->ray.org_x, _mm_movelh_ps(_mm_cvtpd_ps(_mm_loadu_pd(origin.data())),
+                                             _mm_cvtpd_ps(_mm_set_pd(0.0, origin.z()))));
+  _mm_store_ps(&rh->ray.dir_x, _mm_movelh_ps(_mm_cvtpd_ps(_mm_loadu_pd(d.data())),
+                                             _mm_cvtpd_ps(_mm_set_pd(0.0, d.z()))));
+#else
   rh->ray.org_x = static_cast<float>(origin.x());
   rh->ray.org_y = static_cast<float>(origin.y());
   rh->ray.org_z = static_cast<float>(origin.z());
+  rh->ray.tnear = 0.0f;
   rh->ray.dir_x = static_cast<float>(d.x());
   rh->ray.dir_y = static_cast<float>(d.y());
   rh->ray.dir_z = static_cast<float>(d.z());
-  rh->ray.tnear = 0.0f;
+  rh->ray.time = 0.0f;
+#endif
   rh->ray.tfar = tfar;
   rh->ray.mask = static_cast<unsigned>(-1);  // Debian's Embree has ray masks enabled
-  rh->ray.time = 0.0f;
   rh->ray.flags = 0;
   rh->ray.id = 0;
   rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;

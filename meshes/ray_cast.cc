@@ -243,6 +243,26 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
     Intersect(impl_->scene, origin, d, tfar, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     pt = &impl_->packed[rh.hit.primID];
+    if (impl_->fast != nullptr && outside_box &&
+        !(Eigen::Map<const Eigen::Vector3d>(pt->n).dot(d) < 0)) {
+      // The robust traversal slipped as well: it does for ~0.3 % of the rays aimed exactly at a
+      // vertex. A parallel ray 1e-5 bounding-box diagonals away hits the vertex's fan instead;
+      // the refinement below then intersects the original ray with that triangle's plane (the
+      // vertex lies on it). Kept only if it is a front face nearer than the back face.
+      Eigen::Index axis = 0;  // the axis most perpendicular to the ray
+      d.cwiseAbs().minCoeff(&axis);
+      const Eigen::Vector3d side = d.cross(Eigen::Vector3d::Unit(axis)).normalized();
+      RTCRayHit nudged;
+      Intersect(impl_->scene, origin + 1e-5 * (impl_->hi - impl_->lo).norm() * side, d, tfar,
+                &nudged);
+      if (nudged.hit.geomID != RTC_INVALID_GEOMETRY_ID && nudged.ray.tfar < rh.ray.tfar) {
+        const PackedTriangle* other = &impl_->packed[nudged.hit.primID];
+        if (Eigen::Map<const Eigen::Vector3d>(other->n).dot(d) < 0) {
+          rh = nudged;
+          pt = other;
+        }
+      }
+    }
   }
 
   // Refine in double precision: Moller-Trumbore on the one hit triangle (Embree works in float

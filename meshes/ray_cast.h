@@ -37,9 +37,12 @@ inline constexpr double kSmoothNormalCreaseAngle = 1.0471975511965976;
 /// at a shared edge slip through now and then. A ray from outside the bounding box of a closed
 /// mesh goes to the default scene first and keeps its hit only if it is a front face (a ray that
 /// slipped into the object hits a back face next); every other ray, or result, is cast robustly.
+/// If the robust pass slips too (rays through a vertex), a parallel ray 1e-5 bounding-box
+/// diagonals aside finds the vertex's triangle, and the original ray is refined against it.
 class MeshRayCaster {
  public:
-  /// @brief Builds the BVH (Embree device with one thread, high-quality build).
+  /// @brief Builds the BVHs (one-thread Embree device; robust scene at high build quality, the
+  /// first-pass scene of a closed mesh at medium).
   /// @throws std::invalid_argument if the mesh is invalid (see ValidateMesh).
   explicit MeshRayCaster(const TriangleMesh& mesh);
 

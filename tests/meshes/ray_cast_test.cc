@@ -141,49 +141,74 @@ TEST(MeshRayCasterTest, MatchesBruteForceOnAYcbScan) {
   }
 }
 
-// Rays aimed exactly at points of shared edges (float-rounded, so they pass within ~1e-8 m of the
-// edge on either side), crossing both triangles transversally, must hit at or before the edge:
-// none may slip through the crack between the two triangles. With Embree's default traversal
-// alone (no parity check, no robust pass) 3-11 % of the rays from outside and 0.5-4 % of those
-// from inside slip through on the closed meshes below (checked by disabling the check while
-// writing this test), so the zero counts are a real check.
-// Points within 1 % of an edge's length of a vertex are excluded: there even Embree's robust mode
-// misses ~0.5 % of rays aimed exactly at a vertex (see README, ray casting).
-int CountEdgeLeaks(const MeshRayCaster& caster, bool from_inside, int rays, std::mt19937_64* rng) {
+// Rays aimed exactly at points of shared edges, or at vertices (float-rounded, so they pass
+// within ~1e-8 m of the edge or vertex), crossing every triangle there transversally, must hit at
+// or before that point: none may slip through the crack between the triangles. With Embree's
+// default traversal alone (no parity check, no robust pass) 3-11 % of the edge rays from outside
+// and 0.5-4 % of those from inside slip through on the closed meshes below, and Embree's robust
+// traversal alone lets 0.2-0.4 % of the vertex rays through (both checked while writing this
+// test), so the zero counts are a real check. Edge points within 1 % of a vertex are left to the
+// vertex rays. Vertex rays from inside, or into an open mesh, are not covered: there a slip
+// cannot be told from a hit.
+enum class Aim { kEdge, kVertex };
+
+int CountLeaks(const MeshRayCaster& caster, Aim aim, bool from_inside, int rays,
+               std::mt19937_64* rng) {
   const TriangleMesh& m = caster.mesh();
   std::map<std::pair<int, int>, int> by_edge;  // directed edge -> its triangle
+  std::vector<std::vector<int>> fan(m.num_vertices());
   for (int t = 0; t < m.num_triangles(); ++t) {
-    for (int k = 0; k < 3; ++k) by_edge[{m.triangles(k, t), m.triangles((k + 1) % 3, t)}] = t;
+    for (int k = 0; k < 3; ++k) {
+      by_edge[{m.triangles(k, t), m.triangles((k + 1) % 3, t)}] = t;
+      fan[m.triangles(k, t)].push_back(t);
+    }
   }
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> s01(0.01, 0.99);
   int leaks = 0, cast = 0;
+  std::vector<int> faces;
   while (cast < rays) {
     const int t = static_cast<int>((*rng)() % m.num_triangles());
     const int k = static_cast<int>((*rng)() % 3);
     const int a = m.triangles(k, t), b = m.triangles((k + 1) % 3, t);
-    const auto other = by_edge.find({b, a});
-    if (other == by_edge.end()) continue;  // a boundary or sliver-crack edge
-    const Eigen::Vector3d n1 = caster.FaceNormal(t), n2 = caster.FaceNormal(other->second);
-    const Eigen::Vector3d inward = -(n1 + n2).normalized();
-    Eigen::Vector3d d = (inward + 0.5 * Eigen::Vector3d(n(*rng), n(*rng), n(*rng))).normalized();
+    Eigen::Vector3d target = m.vertices.col(a);
+    if (aim == Aim::kEdge) {
+      const auto other = by_edge.find({b, a});
+      if (other == by_edge.end()) continue;  // a boundary or sliver-crack edge
+      faces = {t, other->second};
+      target += s01(*rng) * (Eigen::Vector3d(m.vertices.col(b)) - target);
+    } else {
+      faces = fan[a];
+      bool closed_fan = true;  // every edge at `a` shared (not at the open box's hole)
+      for (int f : faces) {
+        for (int j = 0; j < 3; ++j) {
+          const int u = m.triangles(j, f), v = m.triangles((j + 1) % 3, f);
+          if ((u == a || v == a) && by_edge.count({v, u}) == 0) closed_fan = false;
+        }
+      }
+      if (!closed_fan) continue;
+    }
+    Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+    for (int f : faces) inward -= caster.FaceNormal(f);
+    Eigen::Vector3d d =
+        (inward.normalized() + 0.5 * Eigen::Vector3d(n(*rng), n(*rng), n(*rng))).normalized();
     if (from_inside) d = -d;
-    // Transversal through both triangles (20 % of the direction along each normal at least).
+    // Transversal through every triangle there (20 % of the direction along each normal).
     const double sign = from_inside ? 1 : -1;
-    if (!(sign * d.dot(n1) > 0.2 && sign * d.dot(n2) > 0.2)) continue;
-    const Eigen::Vector3d pa = m.vertices.col(a), pb = m.vertices.col(b);
-    const Eigen::Vector3d target = pa + s01(*rng) * (pb - pa);
-    // From outside: 0.5 m away (outside the bounding box). From inside: 0.1 mm under the edge.
+    bool transversal = true;
+    for (int f : faces) transversal = transversal && sign * d.dot(caster.FaceNormal(f)) > 0.2;
+    if (!transversal) continue;
+    // From outside: 0.5 m away (outside the bounding box). From inside: 0.1 mm under the surface.
     const double reach = from_inside ? 1e-4 : 0.5;
     const auto hit = caster.CastRay(target - reach * d, d);
     ++cast;
-    // At or before the edge; 1e-9 m covers the double refinement on the neighbouring plane.
+    // At or before the target; 1e-9 m covers the double refinement on a neighbouring plane.
     if (!hit || hit->t > reach + 1e-9) ++leaks;
   }
   return leaks;
 }
 
-TEST(MeshRayCasterTest, RaysThroughSharedEdgesDoNotSlipThrough) {
+TEST(MeshRayCasterTest, RaysThroughEdgesAndVerticesDoNotSlipThrough) {
   std::mt19937_64 rng(5);
   // Closed scans (025_mug also self-intersects; 024_bowl and 025_mug have zero-area slivers
   // dropped at load), a closed box tessellation, and an open one (a triangle removed).
@@ -200,8 +225,13 @@ TEST(MeshRayCasterTest, RaysThroughSharedEdgesDoNotSlipThrough) {
   open_box.triangles.conservativeResize(3, open_box.num_triangles() - 1);
   casters.emplace_back("open box", MeshRayCaster(open_box));
   for (const auto& [name, caster] : casters) {
-    EXPECT_EQ(CountEdgeLeaks(caster, false, 5000, &rng), 0) << name << ", rays from outside";
-    EXPECT_EQ(CountEdgeLeaks(caster, true, 5000, &rng), 0) << name << ", rays from inside";
+    EXPECT_EQ(CountLeaks(caster, Aim::kEdge, false, 5000, &rng), 0) << name << ", edges, outside";
+    EXPECT_EQ(CountLeaks(caster, Aim::kEdge, true, 5000, &rng), 0) << name << ", edges, inside";
+    // An open mesh has no parity to detect a slip with: its vertex rays get Embree's robust
+    // traversal as is (0.8 % of them slip through on the open box).
+    if (name != "open box") {
+      EXPECT_EQ(CountLeaks(caster, Aim::kVertex, false, 5000, &rng), 0) << name << ", vertices";
+    }
   }
 }
 

@@ -169,6 +169,19 @@ int PlyTypeSize(const std::string& type) {
   return it == kSizes.end() ? 0 : it->second;
 }
 
+// A PLY element or property name: a letter or '_', then letters, digits, '_', '-' or '.'.
+bool IsPlyName(const std::string& name) {
+  if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) {
+    return false;
+  }
+  for (char c : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+      return false;
+    }
+  }
+  return true;
+}
+
 struct PlyProperty {
   bool list = false;
   std::string count_type, value_type;  // count_type only for lists
@@ -301,11 +314,16 @@ void CheckPlyHeader(const std::string& data, const std::string& path) {
           w[2].find_first_not_of("0123456789") != std::string::npos) {
         bad("expected 'element NAME COUNT'");
       }
+      // assimp 5.2 tries to allocate ~46 GB for "element 777...777face 5" (fuzz_mesh_ply,
+      // tests/fuzz/crashes/mesh_ply/element_name_of_digits.ply): names must be identifiers.
+      if (!IsPlyName(w[1])) bad("element name '" + w[1].substr(0, 40) + "' is not an identifier");
       elements.push_back({w[1], std::stoull(w[2]), {}});
     } else if (w[0] == "property") {
       const bool list =
           w.size() == 5 && w[1] == "list" && PlyTypeSize(w[2]) > 0 && PlyTypeSize(w[3]) > 0;
       if (!list && !(w.size() == 3 && PlyTypeSize(w[1]) > 0)) bad("bad property line");
+      if (!IsPlyName(w.back()))
+        bad("property name '" + w.back().substr(0, 40) + "' is not an identifier");
       if (elements.empty()) bad("property before any element");
       PlyProperty p;
       p.list = list;

@@ -121,6 +121,20 @@ TEST(PlyBody, CountsBeyondTheDataAreRejected) {
   ExpectRejected(Write("rows.ply", rows), "4000000000 rows");
 }
 
+TEST(PlyBody, ElementAndPropertyNamesMustBeIdentifiers) {
+  // tests/fuzz/crashes/mesh_ply/element_name_of_digits.ply ("element 777...777face 5"): assimp
+  // 5.2 asked for ~46 GB (bad_alloc in a release build, an abort under ASan).
+  const std::string src =
+      std::string(TRIGRASP_SOURCE_DIR) + "/tests/fuzz/crashes/mesh_ply/element_name_of_digits.ply";
+  std::ifstream in(src, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bytes.empty());
+  ExpectRejected(Write("digits.ply", bytes), "is not an identifier");
+  std::string property = TetPly("ascii");
+  property.replace(property.find("property float y"), 16, "property float 9y");
+  ExpectRejected(Write("property.ply", property), "property name '9y' is not an identifier");
+}
+
 TEST(PlyBody, TruncatedBodiesAreRejected) {
   for (const std::string format : {"ascii", "binary_little_endian"}) {
     std::string bytes = TetPly(format);

@@ -129,7 +129,7 @@ taxonomy::PlanResult RunOptimizePlanner(const PlanRequest& r, nlohmann::json* se
   if (!o.IsValid(&error)) throw UsageError("plan --planner optimize: " + error);
   (*settings)["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
   (*settings)["ipopt_stage"] = o.run_ipopt_stage;
-  opt::SynthesisResult result = opt::BestGrasp(*r.object, *r.hand, o);
+  opt::SynthesisResult result = opt::BestGrasp(*r.object, r.primitive, *r.hand, o);
   return std::move(result.plan);
 }
 // ---- end of the optimize planner ----

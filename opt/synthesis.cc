@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -119,6 +121,110 @@ class ThetaObjective {
   std::array<taxonomy::PreformJacobian, taxonomy::kMaxPreformContacts> dp_;
 };
 
+// Merit of θ on the realised grasp, for the hand-aware search: contacts by ray casting, force
+// closure and J by ray shooting, then the random planner's IK realisation and the shared
+// acceptance check. Ordered so that any accepted grasp (merit = J_normalized ∈ (0, 1]) beats any
+// rejected one (≤ −1), a force-closure grasp nearer acceptance beats a farther one (the merit
+// falls with the summed relative violation of the acceptance limits, which keeps it continuous
+// for BOBYQA), and force closure beats none. Keeps the best accepted grasp it saw.
+class RealizedObjective {
+ public:
+  RealizedObjective(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                    const taxonomy::Preform& preform, const quality::QualityOptions& qopt,
+                    const quality::WrenchFrame& frame, const taxonomy::AcceptanceOptions& aopt,
+                    quality::RayShootingWorkspace* ws, kinematics::HandData* data, Budget* budget)
+      : object_(object),
+        hand_(hand),
+        preform_(preform),
+        qopt_(qopt),
+        frame_(frame),
+        aopt_(aopt),
+        ws_(ws),
+        data_(data),
+        budget_(budget) {}
+
+  double Value(const PreformVector& theta) {
+    ++budget_->evaluations;
+    if (preform_.ComputeContacts(object_, theta, &contacts_) != PreformStatus::kOk) {
+      last_rejection_ = std::string("ray ") + std::string(PreformStatusName(contacts_.status));
+      return kRayFailureValue - 2.0;
+    }
+    const int n = contacts_.count;
+    for (int i = 0; i < n; ++i) cs_[i] = contacts_.contacts[i].contact;
+    const quality::RayShootingResult rs = quality::RayShoot(cs_.data(), n, qopt_, frame_, ws_);
+    if (!rs.force_closure) {
+      last_rejection_ = "contacts not force closure";
+      return -3.0 + 0.5 * (rs.J_normalized + 1.0);  // [-3, -2]
+    }
+    kinematics::IkResult ik;
+    taxonomy::PlannedGrasp g =
+        taxonomy::RealizeGrasp(hand_, preform_, theta, contacts_, {}, data_, &ik);
+    if (realizations_ == 0) first_ik_residual_m_ = ik.max_residual_m;
+    ++realizations_;
+    ik_iterations_ += ik.iterations;
+    g.quality.force_closure = true;
+    g.quality.J = rs.J;
+    g.quality.J_normalized = rs.J_normalized;
+    g.quality.s = rs.s;
+    g.quality.d = rs.d;
+    const taxonomy::AcceptanceReport rep =
+        taxonomy::CheckAcceptance(object_, hand_, g, aopt_, data_);
+    if (rep.accepted) {
+      if (!best_ || rs.J_normalized > best_jn_) {
+        taxonomy::StoreAcceptanceMeasures(rep, &g);
+        best_ = std::move(g);
+        best_jn_ = rs.J_normalized;
+        best_theta_ = theta;
+      }
+      return rs.J_normalized;
+    }
+    last_rejection_ = rep.reason;
+    const double v = Violation(rep);
+    return -2.0 + 0.9 / (1.0 + v) + 0.1 * rs.J_normalized;  // (-2, -1]
+  }
+
+  const std::optional<taxonomy::PlannedGrasp>& best() const { return best_; }
+  double best_jn() const { return best_jn_; }
+  const PreformVector& best_theta() const { return best_theta_; }
+  double first_ik_residual_m() const { return first_ik_residual_m_; }
+  long ik_iterations() const { return ik_iterations_; }
+  long realizations() const { return realizations_; }
+  const std::string& last_rejection() const { return last_rejection_; }
+
+ private:
+  // Σ over the acceptance limits of max(0, measured / limit − 1) (+1 for joints off limits).
+  double Violation(const taxonomy::AcceptanceReport& rep) const {
+    auto excess = [](double measured, double limit) {
+      return std::max(0.0, measured / std::max(limit, 1e-6) - 1.0);
+    };
+    double v = excess(rep.max_reach_error_m, aopt_.max_reach_error_m) +
+               excess(rep.max_surface_distance_m, aopt_.max_surface_distance_m) +
+               excess(rep.max_penetration_m, aopt_.max_penetration_m);
+    if (aopt_.table) v += excess(-rep.min_table_clearance_m, aopt_.max_table_penetration_m);
+    if (!rep.limits_ok) v += 1.0;
+    return v;
+  }
+
+  const meshes::ObjectModel& object_;
+  const kinematics::HandModel& hand_;
+  const taxonomy::Preform& preform_;
+  quality::QualityOptions qopt_;
+  quality::WrenchFrame frame_;
+  taxonomy::AcceptanceOptions aopt_;
+  quality::RayShootingWorkspace* ws_;
+  kinematics::HandData* data_;
+  Budget* budget_;
+  PreformContacts contacts_;
+  std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs_;
+  std::optional<taxonomy::PlannedGrasp> best_;
+  double best_jn_ = -1;
+  PreformVector best_theta_;
+  double first_ik_residual_m_ = std::numeric_limits<double>::infinity();
+  long ik_iterations_ = 0;
+  long realizations_ = 0;
+  std::string last_rejection_ = "not evaluated";
+};
+
 struct Seed {
   int preform = 0;
   PreformVector theta;
@@ -174,6 +280,12 @@ bool SynthesisOptions::IsValid(std::string* error) const {
   if (nlopt_seeds < 0) return fail("nlopt_seeds: must be >= 0");
   if (nlopt_evaluations_per_seed < 1) return fail("nlopt_evaluations_per_seed: must be >= 1");
   if (hand_stage_seeds < 1) return fail("hand_stage_seeds: must be >= 1");
+  if (hand_probe_seeds < 1) return fail("hand_probe_seeds: must be >= 1");
+  if (hand_search_evaluations < 0) return fail("hand_search_evaluations: must be >= 0");
+  if (hand_improve_evaluations < 0) return fail("hand_improve_evaluations: must be >= 0");
+  if (!(hand_search_step_fraction > 0 && hand_search_step_fraction <= 1)) {
+    return fail("hand_search_step_fraction: must be in (0, 1]");
+  }
   if (ipopt_max_iterations < 1) return fail("ipopt_max_iterations: must be >= 1");
   if (!(ipopt_penetration_allowance_m >= 0)) {
     return fail("ipopt_penetration_allowance_m: must be >= 0");
@@ -194,6 +306,14 @@ std::string SynthesisSummary::BriefReport() const {
 
 SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                           const SynthesisOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("SynthesisOptions::" + error);
+  return BestGrasp(object, taxonomy::VirtualPrimitive(object), hand, options);
+}
+
+SynthesisResult BestGrasp(const meshes::ObjectModel& object,
+                          const meshes::Primitive& virtual_primitive,
+                          const kinematics::HandModel& hand, const SynthesisOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("SynthesisOptions::" + error);
   SynthesisResult result;
@@ -220,8 +340,16 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
     return result;
   };
 
+  {
+    taxonomy::AcceptanceOptions limits;
+    limits.max_reach_error_m = options.max_reach_error_m;
+    limits.max_penetration_m = options.max_penetration_m;
+    if (std::string why; taxonomy::TooSmallForAcceptance(object, limits, &why)) {
+      return finish(taxonomy::PlanStatus::kUnreachable, why);
+    }
+  }
   // Virtual primitive and the grasp types it allows (Table 2).
-  const meshes::Primitive primitive = taxonomy::VirtualPrimitive(object);
+  const meshes::Primitive& primitive = virtual_primitive;
   std::vector<taxonomy::GraspType> types;
   if (options.grasp_types.empty()) {
     types = taxonomy::AllowedGraspTypes(primitive.shape);
@@ -326,7 +454,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
   result.summary.nlopt_stage_ms = MsSince(budget.start);
   const bool any_force_closure = !seeds.empty() && seeds.front().jn > 0;
 
-  // ---- 3. Hand stage: IK on the contacts, then the Ipopt margin NLP ----
+  // ---- 3. Hand stage: the hand-aware θ search, then (optionally) Ipopt ----
   const Clock::time_point hand_start = Clock::now();
   kinematics::HandData data(hand);
   taxonomy::AcceptanceOptions aopt;
@@ -335,118 +463,248 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::H
   aopt.max_penetration_m = options.max_penetration_m;
   aopt.table = options.table;
   aopt.z_table = object.bounds().min().z();
-  const double reserve_s = options.time_limit_ms > 0 ? 0.2e-3 * options.time_limit_ms : 0.0;
+  taxonomy::AcceptanceOptions search_aopt = aopt;
+  search_aopt.exact_penetration = false;  // the final check below reports exact measures
+  const double reserve_s = options.time_limit_ms > 0 ? 0.1e-3 * options.time_limit_ms : 0.0;
+  auto hand_time_left = [&]() {
+    return budget.TimeLeft() && budget.RemainingSeconds() >= reserve_s;
+  };
   std::optional<taxonomy::PlannedGrasp> best;
+  double best_jn = -1;
   std::string last_reason = "no seed reached the hand stage";
-  int hand_runs = 0;
-  // At most hand_stage_seeds seeds once a grasp is accepted; until then every seed whose rays
-  // hit, in θ-stage order, while time lasts.
-  for (size_t i = 0; i < seeds.size() && (hand_runs < options.hand_stage_seeds || !best); ++i) {
-    const Seed& seed = seeds[i];
-    if (seed.jn <= kRayFailureValue) break;
-    // Keep 20 % of the limit for what cannot be interrupted (one IK call, the final quality
-    // with Qhull, acceptance).
-    if (!budget.TimeLeft() || budget.RemainingSeconds() < reserve_s) break;
-    // After an accepted grasp, only a seed whose θ-stage J_normalized promises a clear gain is
-    // worth another IK + Ipopt run.
-    if (best && seed.jn <= best->quality.J_normalized + 0.02) break;
-    ++hand_runs;
-    const taxonomy::Preform& pf = preforms[seed.preform];
-    SeedOutcome& out = result.seeds[seed.outcome];
-    out.hand_stage = true;
+  // Every improvement of the best accepted grasp, for the anytime trace.
+  auto improved = [&](const taxonomy::PlannedGrasp& g, double jn) {
+    if (best && jn <= best_jn) return;
+    best = g;
+    best_jn = jn;
+    if (options.on_improvement) {
+      options.on_improvement(
+          taxonomy::PlanProgress{MsSince(budget.start), budget.evaluations, g.quality.J});
+    }
+  };
+  // Optional Ipopt stage from the normal-matched IK solution at θ*: feasibility restoration
+  // (nearest configuration meeting reach, facing, collision, table), then the margin NLP.
+  auto IpoptStage = [&](const Seed& seed, const taxonomy::Preform& pf, SeedOutcome* out_ptr) {
+    SeedOutcome& out = *out_ptr;
     PreformContacts contacts;
-    if (pf.ComputeContacts(object, seed.theta, &contacts) != PreformStatus::kOk) continue;
-    // Candidate A: the IK realisation the random planner uses (taxonomy::RealizeGrasp,
-    // default options); when it passes acceptance the hand stage of this seed is done.
+    if (!hand_time_left() ||
+        pf.ComputeContacts(object, seed.theta, &contacts) != PreformStatus::kOk) {
+      return;
+    }
     kinematics::IkResult ik;
-    taxonomy::PlannedGrasp g0 =
-        taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, {}, &data, &ik);
+    taxonomy::RealizeOptions ropt;
+    ropt.match_normals = true;
+    const taxonomy::PlannedGrasp g0 =
+        taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
     result.summary.ik_iterations += ik.iterations;
-    g0.quality = taxonomy::ReportedQuality(object, g0, qopt);
-    std::vector<taxonomy::PlannedGrasp> candidates;
-    candidates.push_back(g0);
-    const bool a_accepted = taxonomy::CheckAcceptance(object, hand, g0, aopt, &data).accepted;
-    // Otherwise the Ipopt start: IK with the pad normals matched (pads facing their contacts,
-    // fewer collisions), which trades some reach for orientation.
-    if (!a_accepted) {
-      taxonomy::RealizeOptions ropt;
-      ropt.match_normals = true;
-      g0 = taxonomy::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
-      result.summary.ik_iterations += ik.iterations;
-    }
-    out.ik_max_residual_m = ik.max_residual_m;
-    out.ik_reachable = ik.max_residual_m <= options.max_reach_error_m;
-
-    // Candidates B, C: the Ipopt stage from the IK solution — first feasibility restoration
-    // (nearest configuration meeting reach, facing, collision, table), then the margin NLP.
-    if (!a_accepted && options.run_ipopt_stage && ik.max_residual_m < 0.05 && budget.TimeLeft()) {
-      internal::HandProblemSettings hs;
-      hs.penetration_allowance_m = options.ipopt_penetration_allowance_m;
-      hs.table = options.table;
-      hs.z_table = aopt.z_table;
-      std::vector<kinematics::PadId> pads;
-      for (int c = 0; c < pf.num_contacts(); ++c) pads.push_back(pf.pad(c));
-      internal::HandMarginProblem problem(object, hand, pads, g0.X_OH, hs);
-      MarginSettings ms;
-      ms.wrench.friction = options.friction;
-      ms.wrench.cone_edges = options.cone_edges;
-      ms.wrench.center = frame.center;
-      ms.wrench.torque_scale = frame.torque_scale;
-      ms.max_iterations = options.ipopt_max_iterations;
-      ms.tolerance = 1e-5;  // a feasible, locally optimal point is all the acceptance check needs
-      const Eigen::VectorXd q0 = g0.q.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
-      Eigen::VectorXd z = problem.ParamsFromPose(g0.X_OH, q0);
-      Eigen::VectorXd scale(z.size());
-      scale.head<3>().setConstant(0.01);          // m
-      scale.tail(z.size() - 3).setConstant(0.1);  // rad
-      auto run = [&](bool feasibility) {
-        ms.time_limit_s = std::max(0.0, budget.RemainingSeconds() - reserve_s);
-        const MarginSolution sol = feasibility
-                                       ? IpoptBackend::SolveFeasibility(&problem, ms, z, scale)
-                                       : IpoptBackend::Solve(&problem, ms, z);
-        ++result.summary.ipopt_solves;
-        result.summary.ipopt_iterations += sol.details.iterations;
-        result.ipopt_details.push_back(sol.details);
-        out.ipopt_run = true;
-        out.ipopt = sol.details;
-        // Only a point meeting its rows (pads on the surface within the acceptance tolerance)
-        // gives a grasp: the contacts are the pads' nearest surface points.
-        if (!sol.solved || !sol.z.allFinite()) return false;
-        if (sol.max_constraint_violation > 0.5 * options.max_surface_distance_m) return false;
-        taxonomy::PlannedGrasp g = GraspFromConfiguration(
-            object, hand, pf, seed.theta, problem.WristPose(sol.z),
-            problem.Joints(sol.z).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()), &data);
-        g.quality = taxonomy::ReportedQuality(object, g, qopt);
-        candidates.push_back(g);
-        z = sol.z;
-        return sol.max_constraint_violation < 1e-4;
-      };
-      const bool feasible = run(true);
-      if (feasible && options.run_ipopt_margin && budget.TimeLeft()) run(false);
-    }
-    // Keep the seed's best accepted candidate.
-    std::optional<taxonomy::PlannedGrasp> seed_best;
+    if (ik.max_residual_m >= 0.05) return;
+    internal::HandProblemSettings hs;
+    hs.penetration_allowance_m = options.ipopt_penetration_allowance_m;
+    hs.table = options.table;
+    hs.z_table = aopt.z_table;
+    std::vector<kinematics::PadId> pads;
+    for (int c = 0; c < pf.num_contacts(); ++c) pads.push_back(pf.pad(c));
+    internal::HandMarginProblem problem(object, hand, pads, g0.X_OH, hs);
+    MarginSettings ms;
+    ms.wrench.friction = options.friction;
+    ms.wrench.cone_edges = options.cone_edges;
+    ms.wrench.center = frame.center;
+    ms.wrench.torque_scale = frame.torque_scale;
+    ms.max_iterations = options.ipopt_max_iterations;
+    ms.tolerance = 1e-5;  // a feasible, locally optimal point is all the acceptance check needs
+    const Eigen::VectorXd q0 = g0.q.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
+    Eigen::VectorXd z = problem.ParamsFromPose(g0.X_OH, q0);
+    Eigen::VectorXd scale(z.size());
+    scale.head<3>().setConstant(0.01);          // m
+    scale.tail(z.size() - 3).setConstant(0.1);  // rad
     std::string reason;
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      taxonomy::PlannedGrasp& g = candidates[c];
+    auto run = [&](bool feasibility) {
+      ms.time_limit_s = std::max(0.0, budget.RemainingSeconds() - reserve_s);
+      const MarginSolution sol = feasibility
+                                     ? IpoptBackend::SolveFeasibility(&problem, ms, z, scale)
+                                     : IpoptBackend::Solve(&problem, ms, z);
+      ++result.summary.ipopt_solves;
+      result.summary.ipopt_iterations += sol.details.iterations;
+      result.ipopt_details.push_back(sol.details);
+      out.ipopt_run = true;
+      out.ipopt = sol.details;
+      // Only a point meeting its rows (pads on the surface within the acceptance tolerance)
+      // gives a grasp: the contacts are the pads' nearest surface points.
+      if (!sol.solved || !sol.z.allFinite()) return false;
+      if (sol.max_constraint_violation > 0.5 * options.max_surface_distance_m) return false;
+      taxonomy::PlannedGrasp g = GraspFromConfiguration(
+          object, hand, pf, seed.theta, problem.WristPose(sol.z),
+          problem.Joints(sol.z).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()), &data);
+      g.quality = taxonomy::ReportedQuality(object, g, qopt);
       const taxonomy::AcceptanceReport rep =
           taxonomy::CheckAcceptance(object, hand, g, aopt, &data);
       taxonomy::StoreAcceptanceMeasures(rep, &g);
-      if (!rep.accepted) {
-        static const char* kNames[] = {"ik: ", "; feasibility: ", "; margin: "};
-        reason += kNames[std::min<size_t>(c, 2)] + rep.reason;
+      if (rep.accepted) {
+        out.accepted = true;
+        out.final_J = g.quality.J;
+        out.reason = feasibility ? "accepted (Ipopt feasibility)" : "accepted (Ipopt margin)";
+        improved(g, g.quality.J_normalized);
+      } else {
+        reason += (feasibility ? "; feasibility: " : "; margin: ") + rep.reason;
+      }
+      z = sol.z;
+      return sol.max_constraint_violation < 1e-4;
+    };
+    const bool feasible = run(true);
+    if (feasible && options.run_ipopt_margin && hand_time_left()) run(false);
+    if (!out.accepted) {
+      out.reason += reason;
+      last_reason = out.reason;
+    }
+  };
+  // One BOBYQA run of the hand-aware search on `objective` from `start`.
+  auto search = [&](RealizedObjective* objective, const taxonomy::Preform& pf, SeedOutcome* out,
+                    const PreformVector& start, int evaluations) {
+    if (evaluations <= 0 || pf.num_params() == 0 || !hand_time_left()) return;
+    NloptObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd*, bool* stop) {
+      const double v = objective->Value(PreformVector(x));
+      if (!hand_time_left() || !budget.EvaluationsLeft()) *stop = true;
+      return v;
+    };
+    NloptSettings ns;
+    ns.algorithm = NloptAlgorithm::kBobyqa;
+    ns.max_evaluations = evaluations;
+    ns.initial_step_fraction = options.hand_search_step_fraction;
+    Eigen::VectorXd x = start;
+    const NloptBackendDetails d =
+        NloptBackend::Maximize(f, Eigen::VectorXd(pf.lower()), Eigen::VectorXd(pf.upper()), ns, &x);
+    result.nlopt_details.push_back(d);
+    result.summary.nlopt_evaluations += d.evaluations;
+    out->hand_search.evaluations += d.evaluations;
+    out->hand_search.result_code = d.result_code;
+    out->hand_search.result_name = d.result_name;
+    out->hand_search.best_value = std::max(out->hand_search.best_value, d.best_value);
+    out->hand_search.message += d.message;
+  };
+  // Seeds go to the hand stage in waves of hand_probe_seeds, in θ-stage order, until a grasp is
+  // accepted. Each seed of a wave is probed first (θ* realised: one IK + acceptance). Then:
+  //  - accepted probes, best J first: a short climb of J among accepted grasps around θ*, for at
+  //    most hand_stage_seeds of them;
+  //  - if none was accepted, the rejected probes, nearest acceptance first: the hand-aware
+  //    search from θ* (the contact-only optimum is rarely reachable as it stands on small or
+  //    round objects: spread contacts the fingers cannot span), and the climb from the first
+  //    accepted point it finds; the wave ends at the first seed that gets accepted.
+  const int num_usable =
+      static_cast<int>(std::find_if(seeds.begin(), seeds.end(),
+                                    [](const Seed& sd) { return sd.jn <= kRayFailureValue; }) -
+                       seeds.begin());
+  std::vector<std::unique_ptr<RealizedObjective>> objectives(seeds.size());
+  for (int wave = 0; wave < num_usable && !best; wave += options.hand_probe_seeds) {
+    if (!hand_time_left() || !budget.EvaluationsLeft()) break;
+    const int wave_end = std::min(num_usable, wave + options.hand_probe_seeds);
+    std::vector<std::pair<double, int>> order;  // (probe merit, seed index)
+    for (int i = wave; i < wave_end && hand_time_left() && budget.EvaluationsLeft(); ++i) {
+      const Seed& seed = seeds[i];
+      SeedOutcome& out = result.seeds[seed.outcome];
+      out.hand_stage = true;
+      out.hand_search.best_value = -std::numeric_limits<double>::infinity();
+      objectives[i] = std::make_unique<RealizedObjective>(
+          object, hand, preforms[seed.preform], qopt, frame, search_aopt, &ws, &data, &budget);
+      const double merit = objectives[i]->Value(seed.theta);
+      out.ik_max_residual_m = objectives[i]->first_ik_residual_m();
+      out.ik_reachable = out.ik_max_residual_m <= options.max_reach_error_m;
+      order.emplace_back(merit, i);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto& x, const auto& y) { return x.first > y.first; });
+    int climbs = 0;
+    for (const auto& [merit, i] : order) {
+      const Seed& seed = seeds[i];
+      const taxonomy::Preform& pf = preforms[seed.preform];
+      SeedOutcome& out = result.seeds[seed.outcome];
+      RealizedObjective& objective = *objectives[i];
+      if (objective.best()) {
+        if (climbs < options.hand_stage_seeds) {
+          ++climbs;
+          search(&objective, pf, &out, seed.theta, options.hand_improve_evaluations);
+        }
+      } else if (!best) {
+        search(&objective, pf, &out, seed.theta, options.hand_search_evaluations);
+        if (objective.best()) {
+          search(&objective, pf, &out, objective.best_theta(), options.hand_improve_evaluations);
+        }
+      }
+      if (objective.best()) {
+        taxonomy::PlannedGrasp g = *objective.best();
+        out.preform = g.preform;
+        out.accepted = true;
+        out.final_J = g.quality.J;
+        out.reason = "accepted";
+        improved(g, objective.best_jn());
         continue;
       }
-      if (!seed_best || g.quality.J_normalized > seed_best->quality.J_normalized) seed_best = g;
+      out.reason = objective.last_rejection();
+      last_reason = out.reason;
+      if (options.run_ipopt_stage) IpoptStage(seed, pf, &out);
     }
-    if (seed_best) {
-      out.accepted = true;
-      out.final_J = seed_best->quality.J;
-      out.reason = "accepted";
-      if (!best || seed_best->quality.J_normalized > best->quality.J_normalized) best = seed_best;
-    } else {
-      out.reason = reason;
-      last_reason = reason;
+  }
+  // Anytime continuation, only with a time limit (the budget is the caller's to spend): local
+  // searches from new starts, round-robin over all seeds until the time is up — a
+  // Gaussian step (σ = 10 % of each range) from the seed's best accepted θ, or a uniform θ for a
+  // seed without one. Without a limit the result does not depend on the machine's speed.
+  // Seeds whose screening rays all missed get uniform starts here too.
+  const int num_seeds = static_cast<int>(seeds.size());
+  if (options.time_limit_ms > 0 && num_seeds > 0) {
+    std::mt19937_64 rng(options.seed * 0xD1B54A32D192ED03ULL + 17);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    for (long round = 0; hand_time_left() && budget.EvaluationsLeft(); ++round) {
+      const int i = static_cast<int>(round % num_seeds);
+      const Seed& seed = seeds[i];
+      const taxonomy::Preform& pf = preforms[seed.preform];
+      if (pf.num_params() == 0) {
+        if (round >= num_seeds) break;  // nothing to vary anywhere
+        continue;
+      }
+      SeedOutcome& out = result.seeds[seed.outcome];
+      if (!objectives[i]) {
+        objectives[i] = std::make_unique<RealizedObjective>(object, hand, pf, qopt, frame,
+                                                            search_aopt, &ws, &data, &budget);
+        out.hand_stage = true;
+        out.hand_search.best_value = -std::numeric_limits<double>::infinity();
+      }
+      RealizedObjective& objective = *objectives[i];
+      const PreformVector lo = pf.lower(), hi = pf.upper();
+      PreformVector start(pf.num_params());
+      for (int j = 0; j < pf.num_params(); ++j) {
+        start[j] = objective.best() ? objective.best_theta()[j] + 0.1 * (hi[j] - lo[j]) * gauss(rng)
+                                    : std::uniform_real_distribution<double>(lo[j], hi[j])(rng);
+      }
+      start = pf.Clamp(start);
+      const bool had_best = objective.best().has_value();
+      search(&objective, pf, &out, start,
+             had_best ? options.hand_improve_evaluations : options.hand_search_evaluations);
+      if (!had_best && objective.best()) {
+        search(&objective, pf, &out, objective.best_theta(), options.hand_improve_evaluations);
+      }
+      if (objective.best()) {
+        out.preform = objective.best()->preform;
+        out.accepted = true;
+        out.final_J = objective.best()->quality.J;
+        out.reason = "accepted";
+        improved(*objective.best(), objective.best_jn());
+      }
+    }
+  }
+  for (const auto& objective : objectives) {
+    if (!objective) continue;
+    result.summary.ik_iterations += objective->ik_iterations();
+    result.summary.realizations += objective->realizations();
+  }
+  // The reported quality is the quality library's full evaluation of the final contacts (with ε
+  // and the hull volume), never a solver's internal value; acceptance is re-checked with it.
+  if (best) {
+    best->quality = taxonomy::ReportedQuality(object, *best, qopt);
+    const taxonomy::AcceptanceReport rep =
+        taxonomy::CheckAcceptance(object, hand, *best, aopt, &data);
+    taxonomy::StoreAcceptanceMeasures(rep, &*best);
+    if (!rep.accepted) {
+      last_reason = "final check: " + rep.reason;
+      best.reset();
     }
   }
   result.summary.hand_stage_ms = MsSince(hand_start);

@@ -6,15 +6,20 @@
 ///  1. screening — J_normalized at the preform's central θ and at a few uniform samples;
 ///  2. NLopt stage — the best seeds maximise J_normalized over θ (contacts by ray casting,
 ///     quality::RayShoot), derivative-free (BOBYQA by default) or SLSQP with gradients;
-///  3. hand stage — inverse kinematics puts the pads on the stage-2 contacts (wrist pose and
-///     joints, pad normals matched), then Ipopt restores feasibility over (ξ, q): reach (pads on
-///     the surface), facing, collision (object, table) rows, joint limits as bounds; optionally
-///     the Ipopt margin NLP maximises t = s/d over (ξ, q, μ) under the same rows
+///  3. hand stage — the random planner's IK realisation (taxonomy::RealizeGrasp) and the shared
+///     acceptance check at θ*; when θ* is not accepted (common on small or round objects: the
+///     contact-only optimum spreads the contacts beyond what the fingers span) a hand-aware θ
+///     search, BOBYQA on the realised merit (J_normalized when accepted, else a penalty that
+///     falls with the relative violation of the acceptance limits); when it is, a short climb of
+///     J among the accepted grasps around it. Optionally (off by default) Ipopt restores
+///     feasibility over (ξ, q) — reach, facing, collision and table rows, joint limits as bounds
+///     — and then the margin NLP maximises t = s/d under the same rows
 ///     (opt/margin_nlp.h, opt/internal/hand_margin_problem.h);
 ///  4. the reported grasp's quality is recomputed from its final contacts with
 ///     quality::EvaluateGraspQuality, and the grasp must pass taxonomy::CheckAcceptance.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,10 +68,22 @@ struct SynthesisOptions {
   int screening_samples = 3;            ///< Uniform θ samples per seed besides the central θ.
   int nlopt_seeds = 4;                  ///< Seeds (best screened) the NLopt stage optimises.
   int nlopt_evaluations_per_seed = 40;  ///< NLopt max_eval per seed.
-  int hand_stage_seeds = 3;             ///< At most this many seeds go through IK + Ipopt.
-  int ipopt_max_iterations = 25;        ///< Ipopt max_iter per solve.
+  /// Seeds probed per wave of the hand stage (θ* realised: one IK + acceptance each).
+  int hand_probe_seeds = 6;
+  int hand_stage_seeds = 3;  ///< At most this many accepted probes get the climb of J.
+  /// Hand-aware θ search (BOBYQA on the realised merit: IK + acceptance per evaluation) from a
+  /// seed's θ* when θ* itself is not accepted; 0 = off.
+  int hand_search_evaluations = 40;
+  /// The same search from an accepted θ*, climbing J among accepted grasps; 0 = off.
+  int hand_improve_evaluations = 12;
+  /// BOBYQA's initial step of the hand-aware search, fraction of each parameter's range.
+  double hand_search_step_fraction = 0.1;
+  int ipopt_max_iterations = 25;  ///< Ipopt max_iter per solve.
   /// Collision allowance δ of the Ipopt rows (below max_penetration_m to leave a margin).
   double ipopt_penetration_allowance_m = 5e-4;
+  /// Called (on the calling thread) each time the best accepted grasp improves: the anytime
+  /// trace the benchmarks use for time-to-quality figures. Empty = not called.
+  std::function<void(const taxonomy::PlanProgress&)> on_improvement;
   /// Checks every field; on failure writes "field: problem" into *error.
   bool IsValid(std::string* error) const;
 };
@@ -80,7 +97,8 @@ struct SeedOutcome {
   bool optimized = false;             ///< Went through the NLopt stage.
   double nlopt_J_normalized = -1;     ///< After the NLopt stage (= screened if not optimized).
   NloptBackendDetails nlopt;          ///< Raw NLopt outcome (when optimized).
-  bool hand_stage = false;            ///< Went through IK (+ Ipopt).
+  bool hand_stage = false;            ///< Went through the hand stage.
+  NloptBackendDetails hand_search;    ///< Raw NLopt outcome of the hand-aware θ search.
   bool ik_reachable = false;          ///< IK put every pad within max_reach_error_m.
   double ik_max_residual_m = 0;
   bool ipopt_run = false;
@@ -99,6 +117,7 @@ struct SynthesisSummary {
   long nlopt_evaluations = 0;
   long ipopt_iterations = 0;
   long ik_iterations = 0;
+  long realizations = 0;    ///< IK realisations (+ acceptance checks) of the hand-aware search.
   int seeds_total = 0;      ///< Seeds (type × variant) screened.
   int seeds_optimized = 0;  ///< Seeds through the NLopt stage.
   int ipopt_solves = 0;
@@ -137,5 +156,13 @@ inline const auto& SynthesisResult::get_backend_details<NloptBackend>() const {
 /// @throws std::invalid_argument naming the field when options are invalid.
 SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                           const SynthesisOptions& options);
+
+/// @brief The same with the object's virtual primitive given (object frame; e.g.
+/// taxonomy::VirtualPrimitive(object), computed once per object): the fit is a property of the
+/// object, not of the query, so callers planning an object several times (or already holding
+/// its fit, like `trigrasp plan`) pass it here, as they do to taxonomy::PlanRandom.
+SynthesisResult BestGrasp(const meshes::ObjectModel& object,
+                          const meshes::Primitive& virtual_primitive,
+                          const kinematics::HandModel& hand, const SynthesisOptions& options);
 
 }  // namespace trigrasp::opt

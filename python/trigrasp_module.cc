@@ -292,7 +292,7 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
       if (!o.IsValid(&error)) throw std::invalid_argument("planner optimize: " + error);
       settings["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
       settings["ipopt_stage"] = o.run_ipopt_stage;
-      result = opt::BestGrasp(object, *hand, o).plan;
+      result = opt::BestGrasp(object, primitive, *hand, o).plan;
     }
   }
   cli::PlanJsonContext context;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "kinematics/forward_kinematics.h"
@@ -80,6 +81,22 @@ Eigen::Vector3d LinkTouchPoint(const kinematics::HandModel& hand, const kinemati
   return best;
 }
 
+bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOptions& options,
+                           std::string* why) {
+  const double extent = object.bounds().sizes().maxCoeff();
+  const double floor =
+      kMinObjectSizeInTolerances * std::max(options.max_reach_error_m, options.max_penetration_m);
+  if (extent >= floor) return false;
+  if (why != nullptr) {
+    std::ostringstream s;
+    s << "the object is " << extent * 1e3 << " mm across, below " << kMinObjectSizeInTolerances
+      << " x the acceptance tolerance (" << floor * 1e3
+      << " mm): fingertips anywhere on it would pass the checks";
+    *why = s.str();
+  }
+  return true;
+}
+
 AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
                                  const kinematics::HandModel& hand, const PlannedGrasp& grasp,
                                  const AcceptanceOptions& options, kinematics::HandData* scratch) {
@@ -109,6 +126,10 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   std::vector<kinematics::LinkDistance> distances;
   distances.reserve(hand.num_links());
   kinematics::HandObjectOptions hoo;
+  // Only penetration matters here: links and sample groups whose Lipschitz lower bound is
+  // positive cannot penetrate, so a zero cutoff skips them and the result stays exact; with
+  // -max_penetration_m only what can exceed the limit is sampled.
+  hoo.cutoff_m = options.exact_penetration ? 0.0 : -options.max_penetration_m;
   kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);
   double min_distance = std::numeric_limits<double>::infinity();
   for (const kinematics::LinkDistance& d : distances)

@@ -44,6 +44,15 @@ struct PlannedGrasp {
   double max_reach_error_m = 0;  ///< Largest pad-to-contact distance.
 };
 
+/// One point of a planner's anytime trace: the best accepted grasp so far (both planners report
+/// it through their options' `on_improvement`; the benchmarks build time-to-quality figures
+/// from it).
+struct PlanProgress {
+  double time_ms = 0;    ///< Since the plan started.
+  long evaluations = 0;  ///< Quality evaluations so far.
+  double J = 0;          ///< J of the best accepted grasp (ray-shooting LP, contract §3).
+};
+
 /// Outcome of a plan (contract §7 `status`).
 enum class PlanStatus {
   kSuccess,         ///< an accepted grasp was found.
@@ -94,6 +103,11 @@ struct AcceptanceOptions {
   double joint_limit_tolerance = 1e-9;  ///< q within [q_lower - tol, q_upper + tol].
   bool table = false;                   ///< the object rests on the plane z = z_table.
   double z_table = 0;                   ///< table height (object frame) when `table`.
+  /// False (for search loops): links and sample groups whose Lipschitz lower bound of the signed
+  /// distance exceeds -max_penetration_m are not sampled, so the verdict and any penetration
+  /// beyond the limit stay exact, but a reported max_penetration_m within the limit may be
+  /// smaller than the true one. True: the exact value (what planners report).
+  bool exact_penetration = true;
   /// Checks every field; on failure writes the field name into *error.
   bool IsValid(std::string* error) const;
 };
@@ -125,6 +139,17 @@ struct AcceptanceReport {
 AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
                                  const kinematics::HandModel& hand, const PlannedGrasp& grasp,
                                  const AcceptanceOptions& options, kinematics::HandData* scratch);
+
+/// Objects below this many acceptance tolerances across cannot be told from a miss: with the
+/// defaults (1 mm reach and penetration) anything under 5 mm, the loader's unit-check floor.
+inline constexpr double kMinObjectSizeInTolerances = 5.0;
+
+/// @brief Whether the object is too small for the acceptance check to mean anything: its
+/// largest bounding-box extent is below kMinObjectSizeInTolerances × the larger of the reach and
+/// penetration limits (a 1 mm ball "passes" every check with the fingertips anywhere on it).
+/// Both planners then answer `unreachable` at once; *why (if given) says so with the sizes.
+bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOptions& options,
+                           std::string* why);
 
 /// Copies the measured reach error and penetration of `report` into `grasp`.
 void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp);

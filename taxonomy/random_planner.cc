@@ -87,14 +87,23 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
   frame.torque_scale = object.torque_scale();
   RealizeOptions realize;
   realize.ik = options.ik;
+  AcceptanceOptions search_acceptance = options.acceptance;
+  search_acceptance.exact_penetration = false;  // exact measures of the final grasp only
 
   PlanResult result;
+  if (std::string why; TooSmallForAcceptance(object, options.acceptance, &why)) {
+    result.status = PlanStatus::kUnreachable;
+    result.message = why;
+    result.stats.time_ms = ElapsedMs(start);
+    return result;
+  }
   bool time_out = false;
   bool any_force_closure = false;
   bool any_contacts = false;
   std::string last_rejection;
   std::optional<PlannedGrasp> fallback;  // best accepted grasp with J below the threshold
   std::optional<PlannedGrasp> found;
+  double best_accepted_jn = -std::numeric_limits<double>::infinity();
 
   auto budget_left = [&]() {
     if (options.time_limit_ms > 0 && ElapsedMs(start) >= options.time_limit_ms) {
@@ -154,10 +163,15 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
             g.quality.s = rs.s;
             g.quality.d = rs.d;
             const AcceptanceReport report =
-                CheckAcceptance(object, hand, g, options.acceptance, &data);
+                CheckAcceptance(object, hand, g, search_acceptance, &data);
             StoreAcceptanceMeasures(report, &g);
             if (report.accepted) {
               score = rs.J_normalized;
+              if (options.on_improvement && (!fallback || rs.J_normalized > best_accepted_jn)) {
+                options.on_improvement(
+                    PlanProgress{ElapsedMs(start), result.stats.quality_evaluations, rs.J});
+              }
+              best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
               if (rs.J >= options.j_threshold) {
                 found = std::move(g);
                 break;
@@ -184,6 +198,10 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
   if (found) {
     // The reported quality: the full evaluation (with epsilon, volume) of the final contacts.
     found->quality = ReportedQuality(object, *found, options.quality);
+    // The loop's check bounds penetrations within the limit only; report the exact measures.
+    AcceptanceOptions exact = search_acceptance;
+    exact.exact_penetration = true;
+    StoreAcceptanceMeasures(CheckAcceptance(object, hand, *found, exact, &data), &*found);
     result.status = PlanStatus::kSuccess;
     result.message = std::string(GraspTypeName(found->type)) + " grasp accepted" +
                      Format(" (J = %.4g) after %.0f quality evaluations", found->quality.J,

@@ -16,6 +16,7 @@
 /// Deterministic per seed (std::mt19937_64) unless the time limit cuts the search.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,9 @@ struct RandomPlannerOptions {
   AcceptanceOptions acceptance;     ///< tolerances, table.
   kinematics::IkOptions ik;         ///< inverse kinematics per candidate.
   PreformOptions preform;           ///< ray margin, palm clearance.
+  /// Called (on the calling thread) each time the best accepted grasp improves: the anytime
+  /// trace. Empty = not called.
+  std::function<void(const PlanProgress&)> on_improvement;
   /// Checks every field; on failure writes the field name into *error.
   bool IsValid(std::string* error) const;
 };

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <string>
 #include <vector>
@@ -61,16 +62,19 @@ double Ms(std::chrono::steady_clock::time_point t0) {
 }
 
 // Non-inlined wrapper so the optimiser cannot drop the call.
-__attribute__((noinline)) opt::SynthesisResult Plan(const meshes::ObjectModel& o) {
-  return opt::BestGrasp(o, Hand(), opt::SynthesisOptions{});
+__attribute__((noinline)) opt::SynthesisResult Plan(const meshes::ObjectModel& o,
+                                                    const meshes::Primitive& prim) {
+  return opt::BestGrasp(o, prim, Hand(), opt::SynthesisOptions{});
 }
 
 void BM_BestGrasp(benchmark::State& state, const std::string& spec) {
   const meshes::ObjectModel object = meshes::LoadObject(spec);
+  // The fit is a property of the object (computed once, as a caller planning it would).
+  const meshes::Primitive prim = taxonomy::VirtualPrimitive(object);
   double J = 0;
   int accepted = 0;
   for (auto _ : state) {
-    const opt::SynthesisResult r = Plan(object);
+    const opt::SynthesisResult r = Plan(object, prim);
     accepted = r.is_success();
     J = r.plan.grasp ? r.plan.grasp->quality.J : -1;
     benchmark::DoNotOptimize(J);
@@ -87,20 +91,55 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - lo) * (v[hi] - v[lo]);
 }
 
+// CPU time of the calling thread [ms] (what the planner used, whatever the machine's load).
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// First time a trace reaches J to 0.1 % (J ≥ 0.999·J_target): on box faces both planners
+// saturate at the same ceiling (J ≈ 2.98-3.00) and differ only in the fourth digit; +inf when
+// it never does.
+double TimeToReach(const std::vector<taxonomy::PlanProgress>& trace, double J) {
+  for (const taxonomy::PlanProgress& p : trace) {
+    if (p.J >= J * (1 - 1e-3)) return p.time_ms;
+  }
+  return INFINITY;
+}
+
+// The comparison table. Time per query is BestGrasp with the object's virtual primitive given
+// (the fit is a property of the object and is timed separately, as for PlanRandom). Speed-ups are
+// times to reach the random planner's final J, from both planners' anytime traces
+// (on_improvement): (a) against the random planner with its defaults (it stops at its first
+// accepted grasp with J ≥ 0.1), (b) both planners given the same fixed budget (kRandomBudgetMs;
+// random with j_threshold = 1e9 so it keeps sampling, the optimiser with time_limit_ms so it
+// keeps searching): random's final J is reached at the time of its last improvement, the
+// optimiser's time to it is read off its own trace. 0 = the optimiser never reaches that J.
 int Table(const std::string& filter) {
+  constexpr double kRandomBudgetMs = 1000;
   std::printf(
-      "| object | opt status | opt ms | opt J | random J (same time) | random J (own end) | random "
-      "ms | J ratio | speed-up |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> times, ratios, speedups;
+      "| object | fit ms | opt status | opt ms | opt CPU ms | opt J | random J (same time) | J "
+      "ratio | random J (defaults) | random ms | speed-up (a) | random J (1 s) | random ms to it | "
+      "opt J (1 s) | opt ms to it | speed-up (b) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> times, cpu_times, ratios, speedups_a, speedups_b;
   int prim_ok = 0, prim_n = 0, ycb_ok = 0, ycb_n = 0;
   for (const std::string& spec : Objects()) {
     if (!filter.empty() && spec.find(filter) == std::string::npos) continue;
     const meshes::ObjectModel object = meshes::LoadObject(spec);
-    const meshes::Primitive prim = taxonomy::VirtualPrimitive(object);
     auto t0 = std::chrono::steady_clock::now();
-    const opt::SynthesisResult r = Plan(object);
+    const meshes::Primitive prim = taxonomy::VirtualPrimitive(object);
+    const double t_fit = Ms(t0);
+    std::vector<taxonomy::PlanProgress> opt_trace;
+    opt::SynthesisOptions oo;
+    oo.on_improvement = [&](const taxonomy::PlanProgress& p) { opt_trace.push_back(p); };
+    t0 = std::chrono::steady_clock::now();
+    const double cpu0 = ThreadCpuMs();
+    const opt::SynthesisResult r = opt::BestGrasp(object, prim, Hand(), oo);
     const double t_opt = Ms(t0);
+    const double cpu_opt = ThreadCpuMs() - cpu0;
+    cpu_times.push_back(cpu_opt);
     const double J_opt = r.plan.grasp ? r.plan.grasp->quality.J : 0.0;
     times.push_back(t_opt);
     const bool is_ycb = spec.find("/ycb/") != std::string::npos;
@@ -113,30 +152,53 @@ int Table(const std::string& filter) {
     ro.max_rounds = 1000000;
     const taxonomy::PlanResult same = taxonomy::PlanRandom(object, prim, Hand(), ro);
     const double J_same = same.grasp ? same.grasp->quality.J : 0.0;
-    // Random planner to its own end (defaults).
+    const double ratio = J_same > 0 ? J_opt / J_same : (J_opt > 0 ? INFINITY : NAN);
+    if (!std::isnan(ratio)) ratios.push_back(ratio);
+    // (a) Random planner to its own end (defaults).
     taxonomy::RandomPlannerOptions rd;
     t0 = std::chrono::steady_clock::now();
     const taxonomy::PlanResult own = taxonomy::PlanRandom(object, prim, Hand(), rd);
     const double t_rand = Ms(t0);
     const double J_own = own.grasp ? own.grasp->quality.J : 0.0;
-    const double ratio = J_same > 0 ? J_opt / J_same : (J_opt > 0 ? INFINITY : NAN);
-    // The optimiser "reaches" random's final J when its own J is at least that; its time to do
-    // so is at most its total time, so t_rand / t_opt is a lower bound of the speed-up.
-    const double speedup = (own.grasp && J_opt >= J_own) ? t_rand / t_opt : 0.0;
-    if (std::isfinite(ratio) || std::isinf(ratio)) ratios.push_back(ratio);
-    if (own.grasp) speedups.push_back(speedup);
-    std::printf("| %s | %s | %.1f | %.3f | %.3f | %.3f | %.1f | %.2f | %.1f |\n",
-                ShortName(spec).c_str(),
-                std::string(taxonomy::PlanStatusName(r.plan.status)).c_str(), t_opt, J_opt, J_same,
-                J_own, t_rand, ratio, speedup);
+    const double t_opt_a = own.grasp ? TimeToReach(opt_trace, J_own) : INFINITY;
+    const double speedup_a = std::isfinite(t_opt_a) ? t_rand / t_opt_a : 0.0;
+    if (own.grasp) speedups_a.push_back(speedup_a);
+    // (b) Random planner with a fixed budget, anytime trace.
+    std::vector<taxonomy::PlanProgress> rand_trace;
+    taxonomy::RandomPlannerOptions rb = ro;
+    rb.time_limit_ms = kRandomBudgetMs;
+    rb.on_improvement = [&](const taxonomy::PlanProgress& p) { rand_trace.push_back(p); };
+    taxonomy::PlanRandom(object, prim, Hand(), rb);
+    const double J_b = rand_trace.empty() ? 0.0 : rand_trace.back().J;
+    const double t_rand_b = rand_trace.empty() ? INFINITY : rand_trace.back().time_ms;
+    // The optimiser with the same budget (it then keeps searching until the time is up).
+    std::vector<taxonomy::PlanProgress> opt_trace_b;
+    opt::SynthesisOptions ob;
+    ob.time_limit_ms = kRandomBudgetMs;
+    ob.on_improvement = [&](const taxonomy::PlanProgress& p) { opt_trace_b.push_back(p); };
+    const opt::SynthesisResult rb_opt = opt::BestGrasp(object, prim, Hand(), ob);
+    const double J_opt_b = rb_opt.plan.grasp ? rb_opt.plan.grasp->quality.J : 0.0;
+
+    const double t_opt_b = rand_trace.empty() ? INFINITY : TimeToReach(opt_trace_b, J_b);
+    const double speedup_b = std::isfinite(t_opt_b) ? t_rand_b / t_opt_b : 0.0;
+    if (!rand_trace.empty()) speedups_b.push_back(speedup_b);
+    std::printf(
+        "| %s | %.1f | %s | %.1f | %.1f | %.3f | %.3f | %.2f | %.3f | %.1f | %.1f | %.3f | %.1f | "
+        "%.3f | %.1f | %.1f |\n",
+        ShortName(spec).c_str(), t_fit,
+        std::string(taxonomy::PlanStatusName(r.plan.status)).c_str(), t_opt, cpu_opt, J_opt, J_same,
+        ratio, J_own, t_rand, speedup_a, J_b, t_rand_b, J_opt_b,
+        std::isfinite(t_opt_b) ? t_opt_b : -1.0, speedup_b);
     std::fflush(stdout);
   }
   std::printf(
       "\naccepted: primitives+procedural %d/%d, YCB %d/%d; time per query median %.1f ms, "
-      "p95 %.1f ms; median J ratio (equal time) %.2f; median speed-up to random's final J "
-      "%.1fx (0 = not reached)\n",
+      "p95 %.1f ms (CPU: median %.1f ms, p95 %.1f ms); median J ratio (equal time) %.2f; median "
+      "speed-up to random's final J: "
+      "(a) defaults %.1fx, (b) %.0f ms budget %.1fx (0 = not reached)\n",
       prim_ok, prim_n, ycb_ok, ycb_n, Percentile(times, 0.5), Percentile(times, 0.95),
-      Percentile(ratios, 0.5), Percentile(speedups, 0.5));
+      Percentile(cpu_times, 0.5), Percentile(cpu_times, 0.95), Percentile(ratios, 0.5),
+      Percentile(speedups_a, 0.5), kRandomBudgetMs, Percentile(speedups_b, 0.5));
   return 0;
 }
 

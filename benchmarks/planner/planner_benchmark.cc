@@ -152,7 +152,7 @@ PlanWithGrasp Plan(const std::string& planner, const meshes::ObjectModel& object
     o.time_limit_ms = time_ms;
     o.max_evaluations = evaluations;
     o.seed = static_cast<std::uint64_t>(seed);
-    result = opt::BestGrasp(object, hand, o).plan;
+    result = opt::BestGrasp(object, vp, hand, o).plan;
   } else {
     taxonomy::RandomPlannerOptions o;
     o.time_limit_ms = time_ms;

@@ -38,9 +38,9 @@ const kinematics::HandModel& Barrett8() {
 
 // Primitives sized like the paper's objects (a few centimetres, within the hand's span).
 const std::vector<std::string>& PrimitiveSpecs() {
-  // sphere:0.045, not 0.04: on a 4 cm (and 3 cm) sphere no seed passes acceptance (issue-6
-  // note, "what is missing"); the benchmark keeps sphere:0.04 and reports it.
-  static const std::vector<std::string> specs = {"sphere:0.045", "box:0.05,0.05,0.12",
+  // The 4 cm sphere is the benchmark's: its contact-only optimum is out of the fingers' reach,
+  // so it needs the hand-aware θ search (before that search it was never accepted).
+  static const std::vector<std::string> specs = {"sphere:0.04", "box:0.05,0.05,0.12",
                                                  "cylinder:0.035,0.14", "cone:0.045,0.02,0.14"};
   return specs;
 }
@@ -247,6 +247,61 @@ TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
     EXPECT_TRUE(seq->plan.grasp->X_OH.matrix() == par->plan.grasp->X_OH.matrix());
     EXPECT_EQ(seq->plan.stats.quality_evaluations, par->plan.stats.quality_evaluations);
   }
+}
+
+// The anytime trace: J strictly increases, times and evaluation counts do not decrease, every
+// point is within the call, and the last point is the returned grasp (its J from the
+// ray-shooting LP, the returned one from the quality library's full evaluation of the same
+// contacts: the same number up to the LP's round-off).
+TEST(SynthesisTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  std::vector<taxonomy::PlanProgress> trace;
+  SynthesisOptions o;
+  o.time_limit_ms = 300;  // includes the anytime continuation
+  o.on_improvement = [&](const taxonomy::PlanProgress& p) { trace.push_back(p); };
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;
+  ASSERT_FALSE(trace.empty());
+  for (size_t i = 1; i < trace.size(); ++i) {
+    EXPECT_GT(trace[i].J, trace[i - 1].J);
+    EXPECT_GE(trace[i].time_ms, trace[i - 1].time_ms);
+    EXPECT_GE(trace[i].evaluations, trace[i - 1].evaluations);
+  }
+  EXPECT_LE(trace.back().time_ms, r.plan.stats.time_ms);
+  EXPECT_LE(trace.back().evaluations, r.plan.stats.quality_evaluations);
+  EXPECT_NEAR(trace.back().J, r.plan.grasp->quality.J, 1e-9 * std::max(1.0, trace.back().J));
+}
+
+// With a time limit the planner keeps searching until the limit (anytime continuation): J is at
+// least the no-limit answer's, which is where its trace passes first (same seed, same stream
+// up to that point), and the limit still holds.
+TEST(SynthesisTest, TimeLimitBuysAtLeastTheUnlimitedAnswer) {
+  const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
+  const SynthesisResult unlimited = BestGrasp(object, Barrett8(), SynthesisOptions{});
+  ASSERT_TRUE(unlimited.is_success()) << unlimited.plan.message;
+  SynthesisOptions o;
+  o.time_limit_ms = 1.5 * unlimited.plan.stats.time_ms + 200;  // room beyond the pipeline
+  const SynthesisResult limited = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(limited.is_success()) << limited.plan.message;
+  ExpectAcceptedIndependently(object, Barrett8(), *limited.plan.grasp, o);
+  EXPECT_GE(limited.plan.grasp->quality.J, unlimited.plan.grasp->quality.J * (1 - 1e-12));
+  EXPECT_GT(limited.plan.stats.quality_evaluations, unlimited.plan.stats.quality_evaluations);
+  EXPECT_LE(limited.plan.stats.time_ms, 1.10 * o.time_limit_ms);
+}
+
+// Passing the virtual primitive is the same computation as letting BestGrasp fit it.
+TEST(SynthesisTest, GivenVirtualPrimitiveGivesTheSameAnswer) {
+  const meshes::ObjectModel object = meshes::LoadObject("cup");
+  const SynthesisOptions o;
+  const SynthesisResult fitted = BestGrasp(object, Barrett8(), o);
+  const SynthesisResult given =
+      BestGrasp(object, taxonomy::VirtualPrimitive(object), Barrett8(), o);
+  ASSERT_EQ(fitted.plan.status, given.plan.status);
+  ASSERT_TRUE(given.plan.grasp.has_value()) << given.plan.message;
+  EXPECT_EQ(fitted.plan.grasp->quality.J, given.plan.grasp->quality.J);
+  EXPECT_EQ(fitted.plan.grasp->q, given.plan.grasp->q);
+  EXPECT_EQ(fitted.plan.stats.quality_evaluations, given.plan.stats.quality_evaluations);
+  ExpectAcceptedIndependently(object, Barrett8(), *given.plan.grasp, o);
 }
 
 TEST(SynthesisTest, InvalidOptionsNameTheField) {

@@ -176,6 +176,57 @@ TEST_F(RandomPlannerTest, BadOptionsThrowNamingTheField) {
   expect_throw(o, "max_evaluations");
 }
 
+// The search loops' bounded penetration (exact_penetration = false) against the exact check on
+// the same grasps pushed 0..6 mm into the object: the same verdict every time, the same
+// penetration whenever it exceeds the limit, and never more than the exact value below it.
+TEST_F(RandomPlannerTest, BoundedPenetrationKeepsTheVerdictAndTheExcess) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  const PlanResult r = PlanRandom(object, VirtualPrimitive(object), *hand_, RandomPlannerOptions{});
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  kinematics::HandData data(*hand_);
+  AcceptanceOptions exact;
+  AcceptanceOptions bounded = exact;
+  bounded.exact_penetration = false;
+  int rejected = 0, accepted = 0;
+  for (int k = 0; k <= 24; ++k) {
+    for (size_t c = 0; c < r.grasp->contacts.size(); ++c) {
+      PlannedGrasp g = *r.grasp;
+      g.X_OH.translation() += 0.00025 * k * g.contacts[c].nhat_OC;
+      const AcceptanceReport e = CheckAcceptance(object, *hand_, g, exact, &data);
+      const AcceptanceReport b = CheckAcceptance(object, *hand_, g, bounded, &data);
+      EXPECT_EQ(e.accepted, b.accepted) << k;
+      EXPECT_EQ(e.penetration_ok, b.penetration_ok) << k;
+      if (e.max_penetration_m > exact.max_penetration_m) {
+        EXPECT_EQ(e.max_penetration_m, b.max_penetration_m) << k;  // same samples, same minimum
+      } else {
+        EXPECT_LE(b.max_penetration_m, e.max_penetration_m) << k;
+      }
+      (e.penetration_ok ? accepted : rejected)++;
+    }
+  }
+  EXPECT_GT(rejected, 0);  // both sides of the limit were exercised
+  EXPECT_GT(accepted, 0);
+}
+
+// Objects within a few tolerances across are unreachable at once, for both the rule itself and
+// the planner; 5 mm (the floor at the default 1 mm tolerances) and above are planned normally.
+TEST_F(RandomPlannerTest, ObjectWithinTheTolerancesIsUnreachable) {
+  AcceptanceOptions ao;
+  std::string why;
+  EXPECT_TRUE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0005"), ao, &why));
+  EXPECT_NE(why.find("mm across"), std::string::npos) << why;
+  EXPECT_TRUE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.00249"), ao, nullptr));
+  EXPECT_FALSE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0025"), ao, nullptr));
+  ao.max_reach_error_m = 1e-4;
+  ao.max_penetration_m = 1e-4;  // tighter tolerances: a 1 mm ball is judged
+  EXPECT_FALSE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0005"), ao, nullptr));
+  const meshes::ObjectModel tiny = meshes::LoadObject("sphere:0.0005");
+  const PlanResult r = PlanRandom(tiny, VirtualPrimitive(tiny), *hand_, RandomPlannerOptions{});
+  EXPECT_EQ(r.status, PlanStatus::kUnreachable);
+  EXPECT_FALSE(r.grasp.has_value());
+  EXPECT_EQ(r.stats.quality_evaluations, 0);
+}
+
 // The acceptance check rejects each violated requirement of an accepted grasp on its own.
 TEST_F(RandomPlannerTest, AcceptanceRejectsEachViolation) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");

@@ -377,7 +377,11 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // ---- 1. Screening: central θ plus uniform samples, per seed ----
   // The θ stage may use at most half of the time budget; the rest is kept for the hand stage.
   const Clock::time_point theta_deadline = budget.start + (budget.deadline - budget.start) / 2;
-  auto theta_time_left = [&]() { return Clock::now() < theta_deadline && budget.TimeLeft(); };
+  // Likewise at most half of an evaluation budget.
+  auto theta_time_left = [&]() {
+    return Clock::now() < theta_deadline && budget.TimeLeft() &&
+           (options.max_evaluations == 0 || 2 * budget.evaluations < options.max_evaluations);
+  };
   std::vector<Seed> seeds;
   for (size_t k = 0; k < preforms.size(); ++k) {
     const taxonomy::Preform& pf = preforms[k];
@@ -560,7 +564,10 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // One BOBYQA run of the hand-aware search on `objective` from `start`.
   auto search = [&](RealizedObjective* objective, const taxonomy::Preform& pf, SeedOutcome* out,
                     const PreformVector& start, int evaluations) {
-    if (evaluations <= 0 || pf.num_params() == 0 || !hand_time_left()) return;
+    if (evaluations <= 0 || pf.num_params() == 0 || !hand_time_left() ||
+        !budget.EvaluationsLeft()) {
+      return;
+    }
     NloptObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd*, bool* stop) {
       const double v = objective->Value(PreformVector(x));
       if (!hand_time_left() || !budget.EvaluationsLeft()) *stop = true;

@@ -44,7 +44,8 @@ struct SynthesisOptions {
   /// Wall-clock budget [ms], 0 = no limit. The θ stage uses at most half of it; no new work
   /// starts once it is used up, and Ipopt checks it every iteration.
   double time_limit_ms = 0;
-  /// Budget of quality evaluations (ray-shooting calls); 0 = unlimited.
+  /// Budget of quality evaluations (ray-shooting calls, including the hand stage's); 0 =
+  /// unlimited. The θ stage uses at most half of it.
   long max_evaluations = 0;
   std::uint64_t seed = 1;  ///< Random stream (multi-starts); same seed, same answer.
   /// The object rests on the plane z = min z of its bounds; the hand may not go below it.

@@ -144,7 +144,11 @@ struct PlanWithGrasp {
 
 PlanWithGrasp Plan(const std::string& planner, const meshes::ObjectModel& object,
                    const meshes::Primitive& vp, const kinematics::HandModel& hand, double time_ms,
-                   long evaluations, int seed) {
+                   long evaluations, int seed,
+                   std::vector<taxonomy::PlanProgress>* trace = nullptr) {
+  auto record = [trace](const taxonomy::PlanProgress& p) {
+    if (trace != nullptr) trace->push_back(p);
+  };
   PlanWithGrasp out;
   taxonomy::PlanResult result;
   if (planner == "optimize") {
@@ -152,6 +156,7 @@ PlanWithGrasp Plan(const std::string& planner, const meshes::ObjectModel& object
     o.time_limit_ms = time_ms;
     o.max_evaluations = evaluations;
     o.seed = static_cast<std::uint64_t>(seed);
+    o.on_improvement = record;
     result = opt::BestGrasp(object, vp, hand, o).plan;
   } else {
     taxonomy::RandomPlannerOptions o;
@@ -159,6 +164,8 @@ PlanWithGrasp Plan(const std::string& planner, const meshes::ObjectModel& object
     o.max_evaluations = evaluations;
     o.seed = static_cast<std::uint64_t>(seed);
     o.max_rounds = 1000000;
+    o.j_threshold = 1e9;  // equal budgets: it keeps sampling instead of stopping at J >= 0.1
+    o.on_improvement = record;
     result = taxonomy::PlanRandom(object, vp, hand, o);
   }
   Run& r = out.run;
@@ -235,10 +242,11 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
     << ". Accepted grasps are replayed in MuJoCo (1 g pushes along ±x, ±y, ±z, held if the "
        "object moves < 2 cm and turns < 15°). Wall time "
     << Num(wall_s, 3) << " s.\n\n";
-  f << "J: median over accepted grasps (contract §3; `inf` when d = 0). Time to first: the "
-       "smallest budget of the ladder (";
+  f << "J: median over accepted grasps (contract §3; `inf` when d = 0). Time to first: when the "
+       "equal-time run's anytime trace (both planners' `on_improvement`) first held an accepted "
+       "grasp. J vs time: the best J of that trace within each of ";
   for (size_t i = 0; i < cfg.ladder.size(); ++i) f << (i ? ", " : "") << cfg.ladder[i];
-  f << " ms) at which the planner returned an accepted grasp, as measured time.\n\n";
+  f << " ms.\n\n";
 
   for (const char* budget : {"time", "evals"}) {
     f << "## Per object class, equal " << (std::string(budget) == "time" ? "time" : "evaluations")
@@ -345,7 +353,8 @@ int Main(int argc, char** argv) {
   app.add_option("--seeds", cfg.seeds, "Seeds per object and planner (3)");
   app.add_option("--time-ms", cfg.time_ms, "Equal time budget per plan [ms] (1000)");
   app.add_option("--evaluations", cfg.evaluations, "Equal quality-evaluation budget (300)");
-  app.add_option("--ladder", cfg.ladder, "Budgets [ms] of the J-vs-time ladder");
+  app.add_option("--ladder", cfg.ladder,
+                 "Budgets [ms] at which the J-vs-time ladder reads the time run's trace");
   app.add_option("--only", cfg.only, "Only objects whose name contains this");
   app.add_option("--planners", cfg.planners, "Comma list: optimize,random");
   bool no_physics = false;
@@ -387,24 +396,35 @@ int Main(int argc, char** argv) {
     std::cerr << "[" << oc.name << "]" << std::flush;
     for (const std::string& planner : planners) {
       for (int seed = 1; seed <= cfg.seeds; ++seed) {
-        // Ladder (J vs time, time to first accepted grasp).
-        double first = std::numeric_limits<double>::quiet_NaN();
+        // Equal time budget (validated), with the planner's anytime trace (on_improvement):
+        // the time to the first accepted grasp and the J-vs-time ladder are read off it (the
+        // best J reached within each rung's budget), not re-planned per rung.
+        std::vector<taxonomy::PlanProgress> trace;
+        PlanWithGrasp t = Plan(planner, object, vp, hand, cfg.time_ms, 0, seed, &trace);
         for (double b : cfg.ladder) {
-          Run r = Plan(planner, object, vp, hand, b, 0, seed).run;
+          Run r;
           r.object = oc.name;
           r.klass = oc.klass;
+          r.planner = planner;
+          r.seed = seed;
           r.budget = "ladder";
           r.budget_value = b;
-          if (r.accepted && std::isnan(first)) first = r.time_ms;
+          r.time_ms = b;
+          for (const taxonomy::PlanProgress& p : trace) {
+            if (p.time_ms > b) break;
+            r.accepted = true;
+            r.J = p.J;
+            r.evaluations = p.evaluations;
+          }
+          r.status = r.accepted ? "success" : "no grasp yet";
           runs.push_back(r);
         }
-        // Equal time budget (validated).
-        PlanWithGrasp t = Plan(planner, object, vp, hand, cfg.time_ms, 0, seed);
         t.run.object = oc.name;
         t.run.klass = oc.klass;
         t.run.budget = "time";
         t.run.budget_value = cfg.time_ms;
-        t.run.time_to_first_ms = first;
+        t.run.time_to_first_ms =
+            trace.empty() ? std::numeric_limits<double>::quiet_NaN() : trace.front().time_ms;
         if (phys && t.grasp) Validate(hand, *phys, *t.grasp, &t.run);
         runs.push_back(t.run);
         // Equal evaluation budget (validated; 30 s time cap as a safety net).

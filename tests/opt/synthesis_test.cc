@@ -217,13 +217,22 @@ TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
 }
 
 TEST(SynthesisTest, EvaluationLimitIsHonoured) {
-  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.035,0.14");
-  SynthesisOptions o;
-  o.max_evaluations = 25;
-  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
-  // The θ stage stops at the budget; the hand stage adds none (quality comes from the library).
-  EXPECT_LE(r.plan.stats.quality_evaluations, 25);
-  EXPECT_TRUE(r.summary.evaluation_limit_hit);
+  // Every quality evaluation counts (θ stage and hand stage alike); with a time limit the
+  // anytime continuation spends the rest, so the count ends exactly at the limit.
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  for (const long limit : {25L, 60L, 150L}) {
+    SynthesisOptions o;
+    o.max_evaluations = limit;
+    o.time_limit_ms = 30000;  // never binds
+    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    EXPECT_EQ(r.plan.stats.quality_evaluations, limit) << r.summary.BriefReport();
+    EXPECT_TRUE(r.summary.evaluation_limit_hit);
+    EXPECT_FALSE(r.summary.time_limit_hit);
+    // The θ stage keeps half of the budget for the hand stage, where grasps are accepted.
+    if (limit >= 60) {
+      EXPECT_TRUE(r.is_success()) << limit << ": " << r.plan.message;
+    }
+  }
 }
 
 TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {

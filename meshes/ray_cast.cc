@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -80,24 +81,32 @@ RTCScene BuildScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags fl
 // 025_mug have such slivers). A ray can slip through such a crack in either traversal; the parity
 // check then sends it to the robust pass, which is all the fast pass has to preserve.
 bool IsClosed(const TriangleMesh& mesh) {
-  std::vector<std::pair<int, int>> directed;
-  directed.reserve(3 * mesh.num_triangles());
+  // Edges by vertex index as (low * nv + high) * 2 + (1 if stored high -> low): one sort of
+  // integers, then each key must come as a pair of opposite directions or alone (unpaired).
+  const std::int64_t nv = mesh.num_vertices();
+  std::vector<std::int64_t> keys;
+  keys.reserve(3 * mesh.num_triangles());
   for (int t = 0; t < mesh.num_triangles(); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
       if (a == b) return false;
-      directed.emplace_back(a, b);
+      keys.push_back((std::min(a, b) * nv + std::max(a, b)) * 2 + (a > b ? 1 : 0));
     }
   }
-  std::sort(directed.begin(), directed.end());
-  std::vector<std::pair<int, int>> unpaired;
-  for (size_t i = 0; i < directed.size(); ++i) {
-    if (i + 1 < directed.size() && directed[i + 1] == directed[i]) return false;  // used twice
-    const std::pair<int, int> reverse(directed[i].second, directed[i].first);
-    if (!std::binary_search(directed.begin(), directed.end(), reverse)) {
-      unpaired.push_back(directed[i]);
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::pair<int, int>> unpaired;  // directed
+  for (size_t i = 0; i < keys.size();) {
+    const std::int64_t edge = keys[i] / 2;
+    size_t j = i;
+    while (j < keys.size() && keys[j] / 2 == edge) ++j;
+    if (j - i > 2 || (j - i == 2 && keys[i] == keys[i + 1])) return false;  // non-manifold, flipped
+    if (j - i == 1) {
+      const int lo = static_cast<int>(edge / nv), hi = static_cast<int>(edge % nv);
+      unpaired.push_back(keys[i] % 2 == 0 ? std::make_pair(lo, hi) : std::make_pair(hi, lo));
     }
+    i = j;
   }
+  std::sort(unpaired.begin(), unpaired.end());
   // Unpaired edges (sorted by start vertex): each start at most once, then follow the cycles.
   for (size_t i = 0; i + 1 < unpaired.size(); ++i) {
     if (unpaired[i].first == unpaired[i + 1].first) return false;

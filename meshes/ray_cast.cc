@@ -283,7 +283,7 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
   const double det = e1.dot(pv);
   double t = rh.ray.tfar;
   double u = rh.hit.u, v = rh.hit.v;
-  if (std::abs(det) > 1e-12 * e1.squaredNorm() * e2.norm()) {
+  if (det * det > 1e-24 * e1.squaredNorm() * e2.squaredNorm()) {  // not grazing (sin > 1e-12)
     const double inv_det = 1 / det;
     const Eigen::Vector3d s = origin - v0;
     const Eigen::Vector3d qv = s.cross(e1);

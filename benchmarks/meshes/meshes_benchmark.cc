@@ -24,8 +24,8 @@ std::vector<std::string> YcbNames() {
   return names;
 }
 
-// Rays from a sphere of radius 2 rho around the center, aimed at points within rho/2 of the
-// center: nearly all hit, like preform rays aimed at an object.
+// Rays from a sphere of radius 2 rho around the center, aimed at Gaussian points (sigma = rho/4
+// per axis) around the center: most hit, like preform rays aimed at an object.
 struct Rays {
   std::vector<Eigen::Vector3d> origin, dir;
 };

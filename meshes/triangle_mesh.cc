@@ -193,7 +193,8 @@ struct PlyElement {
 };
 
 // Walks the body of a PLY with the header's layout, without interpreting values: every element
-// row must be present and every list count must be an integer that the rest of the file can hold.
+// row must be present (ASCII: one line holding exactly the declared values) and every list count
+// must be an integer that the rest of the row (binary: of the file) holds.
 // assimp 5.2 takes list counts as given: a 351-byte ASCII file whose face count token
 // "1.444...4" it read as 74565404 took minutes and gigabytes (found by fuzz_mesh_ply,
 // tests/fuzz/crashes/mesh_ply/face_count_beyond_file_size.ply).
@@ -201,6 +202,7 @@ void CheckPlyBody(const std::string& data, size_t begin, const std::string& form
                   const std::vector<PlyElement>& elements, const std::string& path) {
   size_t pos = begin;
   const size_t left_at_start = data.size() - begin;
+  std::vector<std::string_view> tokens;
   for (const PlyElement& e : elements) {
     if (e.count > 0 && e.properties.empty()) continue;  // rows without data take no bytes
     if (e.count > left_at_start) {
@@ -212,60 +214,78 @@ void CheckPlyBody(const std::string& data, size_t begin, const std::string& form
         Fail(path, "PLY data ends in element '" + e.name + "' row " + std::to_string(row) +
                        " (truncated file?)");
       };
-      for (const PlyProperty& p : e.properties) {
-        if (format == "ascii") {
-          // Next whitespace-separated token.
-          const auto token = [&]() {
-            while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
-            if (pos >= data.size()) truncated();
-            const size_t start = pos;
-            while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos]))) {
-              ++pos;
-            }
-            return std::string_view(data).substr(start, pos - start);
-          };
-          const std::string_view first = token();
+      const auto bad_row = [&](const std::string& what) {
+        Fail(path, "PLY element '" + e.name + "' row " + std::to_string(row) + ": " + what);
+      };
+      if (format == "ascii") {
+        // One row per line (blank lines skipped), exactly the values the layout asks for: assimp
+        // reads rows line by line, so a row that borrows values from the next line would be read
+        // differently by it (a 27-digit count on the next line became a 31 GB allocation).
+        std::string_view line;
+        do {
+          if (pos >= data.size()) truncated();
+          const size_t eol = std::min(data.find('\n', pos), data.size());
+          line = std::string_view(data).substr(pos, eol - pos);
+          pos = eol + 1;
+        } while (line.find_first_not_of(" \t\r\f\v") == std::string_view::npos);
+        tokens.clear();
+        for (size_t i = 0; i < line.size();) {
+          while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+          const size_t start = i;
+          while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+          if (i > start) tokens.push_back(line.substr(start, i - start));
+        }
+        size_t t = 0;
+        for (const PlyProperty& p : e.properties) {
+          if (t >= tokens.size()) bad_row("fewer values than the header declares (truncated?)");
+          const std::string_view first = tokens[t++];
           if (!p.list) continue;
-          std::uint64_t n = 0;
           if (first.empty() || first.size() > 18 ||
               first.find_first_not_of("0123456789") != std::string_view::npos) {
-            Fail(path, "PLY element '" + e.name + "' row " + std::to_string(row) +
-                           ": list count '" + std::string(first.substr(0, 40)) +
-                           "' is not a non-negative integer");
+            bad_row("list count '" + std::string(first.substr(0, 40)) +
+                    "' is not a non-negative integer");
           }
-          for (char c : first) n = 10 * n + static_cast<std::uint64_t>(c - '0');
-          // Each value takes at least two bytes (a digit and a separator) but the last.
-          if (n > (data.size() - pos + 1) / 2) truncated();
-          for (std::uint64_t k = 0; k < n; ++k) token();
-        } else {
-          const bool big = format == "binary_big_endian";
-          if (!p.list) {
-            const size_t size = static_cast<size_t>(PlyTypeSize(p.value_type));
-            if (data.size() - pos < size) truncated();
-            pos += size;
-            continue;
-          }
-          const int count_size = PlyTypeSize(p.count_type);
-          if (p.count_type.find("float") != std::string::npos || p.count_type == "double") {
-            Fail(path, "PLY list count type '" + p.count_type + "' is not an integer type");
-          }
-          if (data.size() - pos < static_cast<size_t>(count_size)) truncated();
           std::uint64_t n = 0;
-          for (int k = 0; k < count_size; ++k) {
-            const auto byte =
-                static_cast<unsigned char>(data[pos + (big ? k : count_size - 1 - k)]);
-            n = (n << 8) | byte;
+          for (char c : first) n = 10 * n + static_cast<std::uint64_t>(c - '0');
+          if (n > tokens.size() - t) {
+            bad_row("list count " + std::to_string(n) + " but " +
+                    std::to_string(tokens.size() - t) + " values follow on the line");
           }
-          const bool is_signed = p.count_type[0] != 'u';
-          if (is_signed && count_size < 8 && (n >> (8 * count_size - 1)) != 0) {
-            Fail(path, "PLY element '" + e.name + "' row " + std::to_string(row) +
-                           ": negative list count");
-          }
-          pos += static_cast<size_t>(count_size);
-          const std::uint64_t value_size = static_cast<std::uint64_t>(PlyTypeSize(p.value_type));
-          if (n > (data.size() - pos) / value_size) truncated();
-          pos += static_cast<size_t>(n * value_size);
+          t += static_cast<size_t>(n);
         }
+        if (t != tokens.size()) {
+          bad_row(std::to_string(tokens.size()) + " values on the line, the header declares " +
+                  std::to_string(t));
+        }
+        continue;
+      }
+      for (const PlyProperty& p : e.properties) {
+        const bool big = format == "binary_big_endian";
+        if (!p.list) {
+          const size_t size = static_cast<size_t>(PlyTypeSize(p.value_type));
+          if (data.size() - pos < size) truncated();
+          pos += size;
+          continue;
+        }
+        const int count_size = PlyTypeSize(p.count_type);
+        if (p.count_type.find("float") != std::string::npos || p.count_type == "double") {
+          Fail(path, "PLY list count type '" + p.count_type + "' is not an integer type");
+        }
+        if (data.size() - pos < static_cast<size_t>(count_size)) truncated();
+        std::uint64_t n = 0;
+        for (int k = 0; k < count_size; ++k) {
+          const auto byte = static_cast<unsigned char>(data[pos + (big ? k : count_size - 1 - k)]);
+          n = (n << 8) | byte;
+        }
+        const bool is_signed = p.count_type[0] != 'u';
+        if (is_signed && count_size < 8 && (n >> (8 * count_size - 1)) != 0) {
+          Fail(path,
+               "PLY element '" + e.name + "' row " + std::to_string(row) + ": negative list count");
+        }
+        pos += static_cast<size_t>(count_size);
+        const std::uint64_t value_size = static_cast<std::uint64_t>(PlyTypeSize(p.value_type));
+        if (n > (data.size() - pos) / value_size) truncated();
+        pos += static_cast<size_t>(n * value_size);
       }
     }
   }

@@ -97,7 +97,9 @@ TEST(PlyBody, FuzzReproducerWithAMisreadListCountIsRejectedAtOnce) {
   std::ifstream in(src, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_EQ(bytes.size(), 351u);
-  ExpectRejected(Write("misread.ply", bytes), "is not a non-negative integer");
+  // Its vertex row 7 runs into the face data (no line break): 7 values where 3 are declared.
+  ExpectRejected(Write("misread.ply", bytes),
+                 "element 'vertex' row 7: 7 values on the line, the header declares 3");
 }
 
 TEST(PlyBody, CountsBeyondTheDataAreRejected) {
@@ -115,7 +117,8 @@ TEST(PlyBody, CountsBeyondTheDataAreRejected) {
   // ASCII: a face claiming 1,000,000 indices; an element claiming more rows than bytes.
   std::string ascii = TetPly("ascii");
   ascii.replace(ascii.rfind("\n3 "), 3, "\n1000000 ");
-  ExpectRejected(Write("ascii_count.ply", ascii), "PLY data ends in element 'face' row 3");
+  ExpectRejected(Write("ascii_count.ply", ascii),
+                 "element 'face' row 3: list count 1000000 but 3 values follow on the line");
   std::string rows = TetPly("ascii");
   rows.replace(rows.find("element face 4"), 14, "element face 4000000000");
   ExpectRejected(Write("rows.ply", rows), "4000000000 rows");
@@ -135,12 +138,37 @@ TEST(PlyBody, ElementAndPropertyNamesMustBeIdentifiers) {
   ExpectRejected(Write("property.ply", property), "property name '9y' is not an identifier");
 }
 
+TEST(PlyBody, AsciiRowsAreOneLineEachWithTheDeclaredValues) {
+  // tests/fuzz/crashes/mesh_ply/row_borrowing_next_line_count.ply: face row 2 "4 001 5 4" has
+  // one value too few, so a token walk takes the next line's 27-digit count as its 4th value;
+  // assimp, reading lines, wrapped that count and asked for 31 GB.
+  const std::string src = std::string(TRIGRASP_SOURCE_DIR) +
+                          "/tests/fuzz/crashes/mesh_ply/row_borrowing_next_line_count.ply";
+  std::ifstream in(src, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bytes.empty());
+  ExpectRejected(Write("borrow.ply", bytes),
+                 "element 'face' row 2: list count 4 but 3 values follow on the line");
+  // One value too many on a vertex line; blank lines between rows are fine.
+  std::string extra = TetPly("ascii");
+  extra.insert(extra.find("end_header\n") + 11, "\n");
+  const size_t second_row = extra.find('\n', extra.find("end_header\n") + 12);
+  extra.insert(second_row, " 7");
+  ExpectRejected(Write("extra.ply", extra),
+                 "element 'vertex' row 0: 4 values on the line, the header declares 3");
+}
+
 TEST(PlyBody, TruncatedBodiesAreRejected) {
-  for (const std::string format : {"ascii", "binary_little_endian"}) {
-    std::string bytes = TetPly(format);
-    bytes.resize(bytes.size() - 6);
-    ExpectRejected(Write("cut.ply", bytes), "PLY data ends in element 'face' row 3");
-  }
+  std::string ascii = TetPly("ascii");
+  ascii.resize(ascii.size() - 6);  // the last row "3 1 2 3\n" -> "3 "
+  ExpectRejected(Write("cut.ply", ascii),
+                 "element 'face' row 3: list count 3 but 0 values follow on the line");
+  std::string lines = TetPly("ascii");
+  lines.resize(lines.rfind("3 1 2 3"));  // the last row missing
+  ExpectRejected(Write("cut_row.ply", lines), "PLY data ends in element 'face' row 3");
+  std::string binary = TetPly("binary_little_endian");
+  binary.resize(binary.size() - 6);
+  ExpectRejected(Write("cut.ply", binary), "PLY data ends in element 'face' row 3");
 }
 
 }  // namespace

@@ -47,7 +47,8 @@ struct Config {
   int seeds = 3;
   double time_ms = 1000;   // equal time budget (and the largest rung of the ladder)
   long evaluations = 300;  // equal evaluation budget
-  std::vector<double> ladder = {125, 250, 500, 1000};  // J-vs-time budgets [ms]
+  // J-vs-time budgets [ms], read off the equal-time run's trace (free, so dense).
+  std::vector<double> ladder = {2, 5, 10, 25, 50, 100, 250, 500, 1000};
   bool physics = true;
   std::string only;  // substring filter on object names
   std::string planners = "optimize,random";
@@ -369,7 +370,7 @@ int Main(int argc, char** argv) {
     cfg.seeds = 1;
     cfg.time_ms = 300;
     cfg.evaluations = 60;
-    cfg.ladder = {100, 300};
+    cfg.ladder = {10, 100, 300};
   }
   std::vector<std::string> planners;
   {
@@ -414,6 +415,9 @@ int Main(int argc, char** argv) {
             if (p.time_ms > b) break;
             r.accepted = true;
             r.J = p.J;
+            // Contract §3: J = t − 1 and, for force closure (t > 1), J_normalized = (s − d)/s
+            // = J / (1 + J); 1 when d = 0 (J = ∞).
+            r.J_normalized = std::isinf(p.J) ? 1.0 : p.J / (1.0 + p.J);
             r.evaluations = p.evaluations;
           }
           r.status = r.accepted ? "success" : "no grasp yet";

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -175,6 +176,7 @@ class RealizedObjective {
         best_ = std::move(g);
         best_jn_ = rs.J_normalized;
         best_theta_ = theta;
+        if (on_best_) on_best_(*best_, best_jn_);
       }
       return rs.J_normalized;
     }
@@ -190,6 +192,10 @@ class RealizedObjective {
   long ik_iterations() const { return ik_iterations_; }
   long realizations() const { return realizations_; }
   const std::string& last_rejection() const { return last_rejection_; }
+  /// Called with each new best accepted grasp as soon as it is found (the anytime trace).
+  void set_on_best(std::function<void(const taxonomy::PlannedGrasp&, double)> f) {
+    on_best_ = std::move(f);
+  }
 
  private:
   // Σ over the acceptance limits of max(0, measured / limit − 1) (+1 for joints off limits).
@@ -223,6 +229,7 @@ class RealizedObjective {
   long ik_iterations_ = 0;
   long realizations_ = 0;
   std::string last_rejection_ = "not evaluated";
+  std::function<void(const taxonomy::PlannedGrasp&, double)> on_best_;
 };
 
 struct Seed {
@@ -612,6 +619,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       out.hand_search.best_value = -std::numeric_limits<double>::infinity();
       objectives[i] = std::make_unique<RealizedObjective>(
           object, hand, preforms[seed.preform], qopt, frame, search_aopt, &ws, &data, &budget);
+      objectives[i]->set_on_best(improved);
       const double merit = objectives[i]->Value(seed.theta);
       out.ik_max_residual_m = objectives[i]->first_ik_residual_m();
       out.ik_reachable = out.ik_max_residual_m <= options.max_reach_error_m;
@@ -671,6 +679,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       if (!objectives[i]) {
         objectives[i] = std::make_unique<RealizedObjective>(object, hand, pf, qopt, frame,
                                                             search_aopt, &ws, &data, &budget);
+        objectives[i]->set_on_best(improved);
         out.hand_stage = true;
         out.hand_search.best_value = -std::numeric_limits<double>::infinity();
       }

@@ -664,7 +664,8 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // seed without one. Without a limit the result does not depend on the machine's speed.
   // Seeds whose screening rays all missed get uniform starts here too.
   const int num_seeds = static_cast<int>(seeds.size());
-  if (options.time_limit_ms > 0 && num_seeds > 0) {
+  if (options.time_limit_ms > 0 && num_seeds > 0 &&
+      options.hand_search_evaluations + options.hand_improve_evaluations > 0) {
     std::mt19937_64 rng(options.seed * 0xD1B54A32D192ED03ULL + 17);
     std::normal_distribution<double> gauss(0.0, 1.0);
     for (long round = 0; hand_time_left() && budget.EvaluationsLeft(); ++round) {

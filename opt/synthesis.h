@@ -71,7 +71,7 @@ struct SynthesisOptions {
   int nlopt_evaluations_per_seed = 40;  ///< NLopt max_eval per seed.
   /// Seeds probed per wave of the hand stage (θ* realised: one IK + acceptance each).
   int hand_probe_seeds = 6;
-  int hand_stage_seeds = 3;  ///< At most this many accepted probes get the climb of J.
+  int hand_stage_seeds = 2;  ///< At most this many accepted probes get the climb of J.
   /// Hand-aware θ search (BOBYQA on the realised merit: IK + acceptance per evaluation) from a
   /// seed's θ* when θ* itself is not accepted; 0 = off.
   int hand_search_evaluations = 40;

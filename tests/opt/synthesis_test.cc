@@ -313,6 +313,33 @@ TEST(SynthesisTest, GivenVirtualPrimitiveGivesTheSameAnswer) {
   ExpectAcceptedIndependently(object, Barrett8(), *given.plan.grasp, o);
 }
 
+// The optional Ipopt stages (off by default) run end to end inside BestGrasp: with the
+// hand-aware search off, seeds whose θ* is rejected go to Ipopt feasibility restoration and the
+// margin NLP; every solve reports a real Ipopt status and iteration count, the per-iteration
+// wall-clock cap keeps them bounded, and whatever is returned passes the independent check.
+TEST(SynthesisTest, OptionalIpoptStagesRunEndToEnd) {
+  const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
+  SynthesisOptions o;
+  o.hand_search_evaluations = 0;
+  o.run_ipopt_stage = true;
+  o.run_ipopt_margin = true;
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  const auto& solves = r.get_backend_details<IpoptBackend>();
+  ASSERT_FALSE(solves.empty()) << r.summary.BriefReport();
+  EXPECT_EQ(static_cast<int>(solves.size()), r.summary.ipopt_solves);
+  long iterations = 0;
+  for (const IpoptBackendDetails& d : solves) {
+    EXPECT_NE(d.application_status, -199) << d.status_name;  // Ipopt set it
+    EXPECT_TRUE(d.message.empty()) << d.message;             // nothing threw
+    EXPECT_GE(d.iterations, 0);
+    EXPECT_LE(d.iterations, o.ipopt_max_iterations);
+    iterations += d.iterations;
+  }
+  EXPECT_EQ(iterations, r.summary.ipopt_iterations);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;  // the cone's spherical seed is accepted
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+}
+
 TEST(SynthesisTest, InvalidOptionsNameTheField) {
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
   SynthesisOptions o;

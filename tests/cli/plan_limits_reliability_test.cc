@@ -31,8 +31,13 @@ using nlohmann::json;
 
 // Process start-up + object/hand loading is outside the planner's clock: allowance for it when
 // the wall time of the whole process is compared with the time limit (measured here: the bundled
-// YCB objects and barrett8 load in well under 1 s on one core).
+// YCB objects and barrett8 load in well under 1 s on one core). Under ASan/TSan loading is
+// several times slower (3.1 s measured for the mustard bottle on the loaded machine): 3x.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kStartupAllowanceS = 9.0;
+#else
 constexpr double kStartupAllowanceS = 3.0;
+#endif
 
 json ParsePlan(const RunResult& r) {
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.exit_code << ": " << r.err;

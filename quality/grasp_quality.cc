@@ -89,7 +89,11 @@ GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
   if (ray.affine_rank == 6) {
     const HullQuality hull = QhullRayShoot(workspace.wrenches());
     if (hull.status == HullStatus::kQhullError) {
-      throw std::runtime_error("qhull failed on the grasp wrench space: " + hull.message);
+      // Only numerically degenerate wrench sets get here (e.g. one contact 4,000 km from the
+      // others: found by fuzz_quality_json): bad input, reported as such with Qhull's message.
+      throw std::invalid_argument(
+          "contacts: the grasp wrench space is numerically degenerate (Qhull: " + hull.message +
+          ")");
     }
     if (hull.status == HullStatus::kOk) {
       q.volume = hull.volume;

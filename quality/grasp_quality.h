@@ -43,7 +43,8 @@ double DefaultTorqueScale(const std::vector<Contact>& contacts, const Eigen::Vec
 /// volume from a Qhull hull of W. About 1 ms (Qhull dominates); use RayShoot() in inner loops.
 /// @throws std::invalid_argument on bad input (see ValidateContacts()), and naming cone_edges
 /// when the grasp has more than kMaxHullWrenches wrench points.
-/// @throws std::runtime_error with Qhull's message if Qhull fails on a full-rank wrench set.
+/// @throws std::invalid_argument with Qhull's message if Qhull fails on a full-rank wrench set
+/// (numerically degenerate contacts, e.g. one contact kilometres from the others).
 GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
                                   const QualityOptions& options, const WrenchFrame& frame);
 

@@ -75,6 +75,29 @@ TEST(GraspQualityValidation, RejectsBadInputNamingTheField) {
   ExpectInvalid(good, o, Frame(std::nan("")), "torque_scale:");
 }
 
+// A contact 4,444 km from two others 5 cm apart (fuzz finding qhull_degenerate_contact_4000km):
+// the fast path still answers, but the 6-D wrench set is numerically degenerate for Qhull, which
+// is reported as bad input naming the contacts and carrying Qhull's code, not as a crash.
+TEST(GraspQualityValidation, DegenerateWrenchSetForQhullIsBadInput) {
+  const std::vector<Contact> contacts = {
+      {Eigen::Vector3d(0.09, 4444440.0, 0.0), Eigen::Vector3d(-1.0, 0.0, 0.0)},
+      {Eigen::Vector3d(-0.02, -0.04330127018922192, 0.02),
+       Eigen::Vector3d(0.5, -0.8660254037844386, 0.0)},
+      {Eigen::Vector3d(-0.05, -0.04330127018922192, 0.02),
+       Eigen::Vector3d(0.5, 0.8660254037844386, 0.0)}};
+  WrenchFrame f;  // as `trigrasp quality` defaults it: the origin and DefaultTorqueScale
+  f.torque_scale = DefaultTorqueScale(contacts, f.center);
+  try {
+    EvaluateGraspQuality(contacts, QualityOptions{}, f);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("contacts: the grasp wrench space is numerically "
+                                         "degenerate (Qhull: QH"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Normals within 1e-6 of unit length are accepted and normalised: the result equals that of the
 // exactly unit normals up to the effect of the normalisation round-off (~1e-16).
 TEST(GraspQualityValidation, AcceptsNearlyUnitNormals) {

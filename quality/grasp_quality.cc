@@ -105,6 +105,15 @@ GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
       }
     }
   }
+  // Extreme friction or torque scales can overflow the hull's volume (a product of six
+  // coordinates) or the ray's length: no measure may come back infinite or NaN (found by
+  // fuzz_quality_json with friction 3.3e56).
+  if (!std::isfinite(q.s) || !std::isfinite(q.d) || !std::isfinite(q.epsilon) ||
+      !std::isfinite(q.volume)) {
+    throw std::invalid_argument(
+        "friction, torque_scale: the grasp wrench space overflows double precision (friction " +
+        Num(options.friction) + ", torque_scale " + Num(frame.torque_scale) + ")");
+  }
   return q;
 }
 

@@ -98,6 +98,31 @@ TEST(GraspQualityValidation, DegenerateWrenchSetForQhullIsBadInput) {
   }
 }
 
+// Friction 3.3e56 (fuzz finding friction_3e56_volume_overflow): the hull volume, a product of six
+// coordinates of size ~1e56, overflows to inf; that is reported as bad input, never returned.
+TEST(GraspQualityValidation, OverflowingWrenchSpaceIsBadInput) {
+  const std::vector<Contact> contacts = {
+      {Eigen::Vector3d(0.05, 0.0, 0.0), Eigen::Vector3d(-1.0, 0.0, 0.0)},
+      {Eigen::Vector3d(-5.02499999999999999, 0.04330127018588801, 0.01),
+       Eigen::Vector3d(0.4999999999999998, -0.8660254037044387, 0.0)},
+      {Eigen::Vector3d(-0.025000000000000022, -0.04330127018922192, 0.02),
+       Eigen::Vector3d(0.5000000000000004, 0.8660254037844384, 0.0)}};
+  WrenchFrame f;  // as `trigrasp quality` defaults it (the reproducer's exact numbers)
+  f.torque_scale = DefaultTorqueScale(contacts, f.center);
+  QualityOptions o;
+  o.friction = 333333333333333333333333333333333333333333333333333333330.5;
+  try {
+    EvaluateGraspQuality(contacts, o, f);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("overflows double precision"), std::string::npos)
+        << e.what();
+  }
+  o.friction = 1e3;  // large but representable: every measure finite
+  const GraspQuality q = EvaluateGraspQuality(contacts, o, f);
+  EXPECT_TRUE(std::isfinite(q.volume) && std::isfinite(q.epsilon) && std::isfinite(q.s));
+}
+
 // Normals within 1e-6 of unit length are accepted and normalised: the result equals that of the
 // exactly unit normals up to the effect of the normalisation round-off (~1e-16).
 TEST(GraspQualityValidation, AcceptsNearlyUnitNormals) {

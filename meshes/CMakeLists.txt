@@ -10,6 +10,7 @@ trigrasp_library(meshes
     procedural.cc
     collision.cc
     primitive_fit.cc
+    internal/embree_scene.cc
     internal/geometry.cc
     internal/normals.cc
     internal/revolution.cc

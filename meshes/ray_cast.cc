@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "meshes/internal/embree_scene.h"
 #include "meshes/internal/normals.h"
 
 namespace trigrasp::meshes {
@@ -49,30 +50,6 @@ struct MeshRayCaster::Impl {
 };
 
 namespace {
-
-RTCScene BuildScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags flags,
-                    RTCBuildQuality quality) {
-  RTCScene scene = rtcNewScene(device);
-  rtcSetSceneFlags(scene, flags);
-  rtcSetSceneBuildQuality(scene, quality);
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.num_vertices()));
-  for (int i = 0; i < mesh.num_vertices(); ++i) {
-    for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices(k, i));
-  }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                             mesh.num_triangles()));
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    for (int k = 0; k < 3; ++k) idx[3 * t + k] = static_cast<unsigned>(mesh.triangles(k, t));
-  }
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(scene);
-  return scene;
-}
 
 // Closed for the parity argument of CastRay: every edge (by vertex index) used by exactly two
 // triangles in opposite directions, except for the edges of zero-area cracks, i.e. cycles of
@@ -164,11 +141,13 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
   // Build times for a 16k-triangle scan on this machine: robust 4 ms at either quality; default
   // traversal 4 ms at medium quality but 27 ms at high (spatial splits), for rays no faster
   // within the noise (+-3 %), hence medium for the first-pass scene.
-  impl->scene = BuildScene(impl->device, mesh, RTC_SCENE_FLAG_ROBUST, RTC_BUILD_QUALITY_HIGH);
+  impl->scene = internal::BuildTriangleScene(impl->device, mesh, RTC_SCENE_FLAG_ROBUST,
+                                             RTC_BUILD_QUALITY_HIGH);
   impl->lo = mesh.vertices.rowwise().minCoeff();
   impl->hi = mesh.vertices.rowwise().maxCoeff();
   if (IsClosed(mesh)) {
-    impl->fast = BuildScene(impl->device, mesh, RTC_SCENE_FLAG_NONE, RTC_BUILD_QUALITY_MEDIUM);
+    impl->fast = internal::BuildTriangleScene(impl->device, mesh, RTC_SCENE_FLAG_NONE,
+                                              RTC_BUILD_QUALITY_MEDIUM);
   }
   if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) {
     throw std::runtime_error("MeshRayCaster: Embree scene build failed");

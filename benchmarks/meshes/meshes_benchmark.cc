@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "meshes/internal/embree_scene.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
 
@@ -74,25 +75,9 @@ void BM_EmbreeIntersect1(benchmark::State& state) {
   const TriangleMesh& mesh = o.mesh();
   const Rays rays = MakeRays(o, 4096);
   RTCDevice device = rtcNewDevice("threads=1");
-  RTCScene scene = rtcNewScene(device);
-  rtcSetSceneFlags(scene, state.range(1) ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.num_vertices()));
-  for (int i = 0; i < mesh.num_vertices(); ++i) {
-    for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices(k, i));
-  }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                             mesh.num_triangles()));
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    for (int k = 0; k < 3; ++k) idx[3 * t + k] = static_cast<unsigned>(mesh.triangles(k, t));
-  }
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(scene);
+  RTCScene scene = meshes::internal::BuildTriangleScene(
+      device, mesh, state.range(1) ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE,
+      RTC_BUILD_QUALITY_HIGH);
   std::vector<RTCRayHit> prepared(4096);
   for (int i = 0; i < 4096; ++i) {
     const Eigen::Vector3f p = rays.origin[i].cast<float>(),

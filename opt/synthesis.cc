@@ -568,6 +568,14 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       last_reason = out.reason;
     }
   };
+  // A seed whose search holds an accepted grasp: record it in its outcome and the best so far.
+  auto take_accepted = [&](const RealizedObjective& objective, SeedOutcome* out) {
+    out->preform = objective.best()->preform;
+    out->accepted = true;
+    out->final_J = objective.best()->quality.J;
+    out->reason = "accepted";
+    improved(*objective.best(), objective.best_jn());
+  };
   // One BOBYQA run of the hand-aware search on `objective` from `start`.
   auto search = [&](RealizedObjective* objective, const taxonomy::Preform& pf, SeedOutcome* out,
                     const PreformVector& start, int evaluations) {
@@ -645,12 +653,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
         }
       }
       if (objective.best()) {
-        taxonomy::PlannedGrasp g = *objective.best();
-        out.preform = g.preform;
-        out.accepted = true;
-        out.final_J = g.quality.J;
-        out.reason = "accepted";
-        improved(g, objective.best_jn());
+        take_accepted(objective, &out);
         continue;
       }
       out.reason = objective.last_rejection();
@@ -698,13 +701,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       if (!had_best && objective.best()) {
         search(&objective, pf, &out, objective.best_theta(), options.hand_improve_evaluations);
       }
-      if (objective.best()) {
-        out.preform = objective.best()->preform;
-        out.accepted = true;
-        out.final_J = objective.best()->quality.J;
-        out.reason = "accepted";
-        improved(*objective.best(), objective.best_jn());
-      }
+      if (objective.best()) take_accepted(objective, &out);
     }
   }
   for (const auto& objective : objectives) {

@@ -25,6 +25,11 @@ if(TRIGRASP_WERROR)
 endif()
 if(TRIGRASP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized false positives inside
+  # libstdc++ (std::function in <regex>), which -Werror would turn into build failures.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(TRIGRASP_TSAN)

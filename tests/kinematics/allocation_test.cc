@@ -11,6 +11,9 @@
 #include "kinematics/hand_model.h"
 #include "kinematics/inverse_kinematics.h"
 
+// The replacement pair is malloc/free on both sides; GCC 12 with -fsanitize=address cannot see
+// that through inlining and warns (an error under -Werror), hence the pragma.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace

@@ -1,6 +1,7 @@
 #include "meshes/signed_distance.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -18,6 +19,9 @@ struct MeshDistanceField::Impl {
   Eigen::Matrix3Xd vertex_normal;  // 3 x V angle-weighted sum
   // Triangle vertices packed per triangle (cache-friendly): 9 doubles per triangle, tree order.
   std::vector<double> packed;
+  // Vertices that triangles use, in their own tree (for DeepestVertexInside).
+  internal::AabbTree vertex_tree;
+  std::vector<int> tree_vertex;  // leaf entry -> mesh vertex index
 };
 
 MeshDistanceField::MeshDistanceField(const TriangleMesh& mesh) {
@@ -66,6 +70,22 @@ MeshDistanceField::MeshDistanceField(const TriangleMesh& mesh) {
     i = j;
   }
   impl->tree = internal::AabbTree(internal::TriangleBoxes(mesh));
+  std::vector<char> used(nv, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
+  }
+  std::vector<int> used_vertices;
+  std::vector<Eigen::AlignedBox3d> points;
+  for (int v = 0; v < nv; ++v) {
+    if (!used[v]) continue;
+    used_vertices.push_back(v);
+    points.emplace_back(mesh.vertices.col(v), mesh.vertices.col(v));
+  }
+  impl->vertex_tree = internal::AabbTree(points);
+  impl->tree_vertex.resize(used_vertices.size());
+  for (size_t i = 0; i < used_vertices.size(); ++i) {
+    impl->tree_vertex[i] = used_vertices[impl->vertex_tree.order()[i]];
+  }
   impl->packed.resize(9 * static_cast<size_t>(nt));
   const auto& order = impl->tree.order();
   for (int i = 0; i < nt; ++i) {
@@ -183,6 +203,42 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
     r.gradient = len > 0 ? Eigen::Vector3d(pseudo / len) : Eigen::Vector3d(m.face_normal.col(t));
   }
   return r;
+}
+
+MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
+    const Eigen::Matrix4Xd& planes_S, const Eigen::Isometry3d& X_SO,
+    const Eigen::AlignedBox3d& bounds_O, double min_depth) const {
+  VertexPenetration best;
+  best.depth = std::max(min_depth, 0.0);
+  const Impl& m = *impl_;
+  if (m.vertex_tree.empty() || planes_S.cols() == 0) return VertexPenetration{};
+  const auto& nodes = m.vertex_tree.nodes();
+  std::array<int, 2 * internal::AabbTree::kMaxDepth + 2> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const internal::AabbTree::Node& node = nodes[stack[--top]];
+    if (!node.box.intersects(bounds_O)) continue;
+    if (node.left >= 0) {
+      stack[top++] = node.left;
+      stack[top++] = node.right;
+      continue;
+    }
+    for (int i = node.begin; i < node.end; ++i) {
+      const int v = m.tree_vertex[i];
+      const Eigen::Vector3d p_S = X_SO * m.mesh.vertices.col(v);
+      // Depth = min over faces of the distance behind the face; stop at the first face that
+      // leaves it no deeper than the best so far.
+      double depth = std::numeric_limits<double>::infinity();
+      int plane = -1;
+      for (int f = 0; f < planes_S.cols() && depth > best.depth; ++f) {
+        const double behind = -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f));
+        if (behind < depth) depth = behind, plane = f;
+      }
+      if (depth > best.depth) best = {depth, v, plane, m.mesh.vertices.col(v)};
+    }
+  }
+  return best.vertex >= 0 ? best : VertexPenetration{};
 }
 
 }  // namespace trigrasp::meshes

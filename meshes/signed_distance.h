@@ -37,6 +37,27 @@ class MeshDistanceField {
   double UnsignedDistance(const Eigen::Vector3d& p_OQ,
                           double upper_bound = std::numeric_limits<double>::infinity()) const;
 
+  /// @brief The mesh vertex deepest inside a convex polytope, e.g. a hand link's hull.
+  ///
+  /// The polytope is {p_S : n_f . p_S + d_f <= 0 for every column f = [n_f; d_f] of planes_S}
+  /// (unit outward n_f) in its frame S; X_SO maps object-frame points into S. Only the vertices
+  /// that triangles use and that lie in bounds_O (a box around the polytope in O) are examined,
+  /// and only depths above min_depth are reported. Sampling the polytope's surface against the
+  /// signed distance misses thin object features (a bowl rim, a blade) that poke through a
+  /// face between samples; this is the other direction of the same penetration test.
+  /// Allocation-free.
+  struct VertexPenetration {
+    /// Distance of the vertex to the polytope's boundary, min_f -(n_f . p_S + d_f); 0 if none.
+    double depth = 0;
+    int vertex = -1;  ///< Mesh vertex index, or -1 when no vertex is deeper than min_depth.
+    int plane = -1;   ///< Column of planes_S that bounds the depth (the nearest face).
+    Eigen::Vector3d p_O = Eigen::Vector3d::Zero();  ///< The vertex, object frame.
+  };
+  VertexPenetration DeepestVertexInside(const Eigen::Matrix4Xd& planes_S,
+                                        const Eigen::Isometry3d& X_SO,
+                                        const Eigen::AlignedBox3d& bounds_O,
+                                        double min_depth = 0) const;
+
   struct Impl;
 
  private:

@@ -1,4 +1,5 @@
-// Mesh signed distance: BVH vs brute force, sign vs ray parity, sphere vs analytic.
+// Mesh signed distance: BVH vs brute force, sign vs ray parity, sphere vs analytic; vertices
+// inside a convex polytope: tree vs brute force, and a box corner in closed form.
 #include "meshes/signed_distance.h"
 
 #include <gtest/gtest.h>
@@ -59,6 +60,104 @@ TEST(MeshDistanceFieldTest, BvhEqualsBruteForceOnAYcbScan) {
     EXPECT_NEAR(field.UnsignedDistance(p), best, 1e-15);
     EXPECT_LT((p - r.distance * r.gradient - r.closest_point).norm(), 1e-12);
   }
+}
+
+// Planes [n; -n.p0] (unit outward n) of a closed, outward-oriented triangle mesh.
+Eigen::Matrix4Xd FacePlanes(const TriangleMesh& hull) {
+  Eigen::Matrix4Xd planes(4, hull.num_triangles());
+  for (int t = 0; t < hull.num_triangles(); ++t) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t)),
+                          b = hull.vertices.col(hull.triangles(1, t)),
+                          c = hull.vertices.col(hull.triangles(2, t));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    planes.col(t) << n, -n.dot(a);
+  }
+  return planes;
+}
+
+// Random hulls (30 points in a 2.5 cm ball around a random scan vertex) at random poses against
+// the mug, whose rim and handle are the thin features this query exists for: the tree search
+// returns exactly the brute-force maximum over every vertex of the minimum over the planes
+// (same arithmetic, so equal to the last bit), and min_depth only hides shallower answers.
+TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {
+  const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
+  const MeshDistanceField field(mesh);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<bool> used(mesh.num_vertices(), false);  // the query sees vertices of triangles
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = true;
+  }
+  int inside = 0;
+  const int trials = 60;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::Isometry3d X_OS = testing::RandomPose(rng);
+    const Eigen::Vector3d centre_O =
+        mesh.vertices.col(std::uniform_int_distribution<int>(0, mesh.num_vertices() - 1)(rng));
+    Eigen::Matrix3Xd points_S(3, 30);
+    for (int k = 0; k < 30; ++k) {  // uniform in the ball
+      const Eigen::Vector3d unit = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      points_S.col(k) = X_OS.inverse() * centre_O + 0.025 * std::cbrt(u01(rng)) * unit;
+    }
+    const TriangleMesh hull = internal::ConvexHull(points_S, "test hull");
+    const Eigen::Matrix4Xd planes_S = FacePlanes(hull);
+    Eigen::AlignedBox3d bounds_O;
+    for (int v = 0; v < hull.num_vertices(); ++v) bounds_O.extend(X_OS * hull.vertices.col(v));
+    const Eigen::Isometry3d X_SO = X_OS.inverse();
+
+    double brute = 0;
+    int brute_vertex = -1;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      if (!used[v]) continue;
+      const Eigen::Vector3d p_S = X_SO * mesh.vertices.col(v);
+      double depth = std::numeric_limits<double>::infinity();
+      for (int f = 0; f < planes_S.cols(); ++f) {
+        depth = std::min(depth, -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f)));
+      }
+      if (depth > brute) brute = depth, brute_vertex = v;
+    }
+    const auto r = field.DeepestVertexInside(planes_S, X_SO, bounds_O);
+    EXPECT_EQ(r.depth, brute) << "trial " << trial;
+    EXPECT_EQ(r.vertex, brute_vertex) << "trial " << trial;
+    if (brute_vertex < 0) continue;
+    ++inside;
+    EXPECT_EQ(r.p_O, mesh.vertices.col(brute_vertex));
+    const Eigen::Vector3d p_S = X_SO * r.p_O;
+    EXPECT_NEAR(-(planes_S.col(r.plane).head<3>().dot(p_S) + planes_S(3, r.plane)), r.depth, 1e-15);
+    EXPECT_EQ(field.DeepestVertexInside(planes_S, X_SO, bounds_O, 0.5 * brute).depth, brute);
+    const auto none = field.DeepestVertexInside(planes_S, X_SO, bounds_O, brute);
+    EXPECT_EQ(none.vertex, -1);
+    EXPECT_EQ(none.depth, 0);
+  }
+  EXPECT_GE(inside, trials / 3);  // the hulls straddle the surface: most contain vertices
+}
+
+// A box's corner inside an axis-aligned cube: its depth is its distance to the cube's nearest
+// face, min over the axes of (0.05 - 0.04, 0.07 - 0.05) = 0.01; no other vertex of the box lies
+// deeper (a point of the box inside the cube is within 0.01 of its corner in every coordinate).
+TEST(MeshDistanceFieldTest, BoxCornerDepthInsideACube) {
+  const TriangleMesh box =
+      Tessellate(Primitive{Box{Eigen::Vector3d(0.1, 0.1, 0.1)}, Eigen::Isometry3d::Identity()});
+  const MeshDistanceField field(box);
+  Eigen::Matrix4Xd planes(4, 6);
+  for (int a = 0; a < 3; ++a) {
+    planes.col(2 * a) << Eigen::Vector3d::Unit(a), -0.07;      // x_a <= 0.07
+    planes.col(2 * a + 1) << -Eigen::Vector3d::Unit(a), 0.04;  // x_a >= 0.04
+  }
+  const Eigen::AlignedBox3d cube(Eigen::Vector3d::Constant(0.04), Eigen::Vector3d::Constant(0.07));
+  const auto r = field.DeepestVertexInside(planes, Eigen::Isometry3d::Identity(), cube);
+  EXPECT_NEAR(r.depth, 0.01, 1e-15);
+  EXPECT_EQ(r.p_O, Eigen::Vector3d::Constant(0.05));
+  EXPECT_EQ(r.plane % 2, 1);  // a lower face (x_a >= 0.04) is the nearest
+  // Moved off the box, no vertex is inside.
+  Eigen::Isometry3d X_SO = Eigen::Isometry3d::Identity();
+  X_SO.translation() = Eigen::Vector3d(-0.011, 0, 0);
+  const Eigen::Vector3d shift(0.011, 0, 0);
+  const Eigen::AlignedBox3d moved(cube.min() + shift, cube.max() + shift);
+  EXPECT_EQ(field.DeepestVertexInside(planes, X_SO, moved).vertex, -1);
+  // Moved the other way, the corner is at x = 0.061 in the cube: depth min(0.021, 0.009, 0.01).
+  EXPECT_NEAR(field.DeepestVertexInside(planes, X_SO.inverse(), cube).depth, 0.009, 1e-15);
 }
 
 // Inside/outside by counting crossings of a ray (odd = inside), with Embree, for a watertight

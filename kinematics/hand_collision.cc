@@ -26,10 +26,31 @@ void CheckData(const HandModel& model, const HandData& data, const char* where) 
 }
 
 /// Min over each link's hull samples of the object's signed distance (see header).
+/// The object's mesh vertices inside the hull (see MeshDistanceField::DeepestVertexInside): the
+/// hull samples alone miss a thin feature, e.g. a bowl's rim, that enters between them.
+void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
+                       const meshes::MeshDistanceField& field, double min_depth, LinkDistance* d) {
+  Eigen::AlignedBox3d bounds_O;
+  for (Eigen::Index v = 0; v < hull.vertices.cols(); ++v) {
+    bounds_O.extend(X_OL * hull.vertices.col(v));
+  }
+  const Eigen::Isometry3d X_LO = X_OL.inverse();
+  const meshes::MeshDistanceField::VertexPenetration pen =
+      field.DeepestVertexInside(hull.planes, X_LO, bounds_O, std::max(min_depth, -d->distance));
+  if (pen.vertex < 0) return;
+  const Eigen::Vector3d n_O = X_OL.linear() * hull.planes.col(pen.plane).head<3>();
+  d->distance = -pen.depth;
+  d->p_other = pen.p_O;
+  d->p_link = d->p_other + pen.depth * n_O;  // the nearest hull face, behind which the vertex is
+  d->p_L = X_LO * d->p_link;
+  d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
+}
+
 template <typename SignedDistanceFn>
 void ObjectDistancesImpl(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
-                         const HandObjectOptions& options, std::vector<LinkDistance>* out) {
+                         const meshes::MeshDistanceField& field, const HandObjectOptions& options,
+                         std::vector<LinkDistance>* out) {
   CheckData(model, data, "HandObjectDistances");
   out->clear();
   for (int i = 0; i < model.num_links(); ++i) {
@@ -105,6 +126,11 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
       d.p_L = X_OL.inverse() * d.p_link;
       d.p_other = r.closest_point;
     }
+    // Object vertices inside the hull: possible only when the bounding sphere reaches the
+    // surface; depths up to -cutoff_m need not be exact (as for the samples above).
+    if (rc.distance < hull.radius) {
+      VertexPenetration(hull, X_OL, field, std::max(0.0, -options.cutoff_m), &d);
+    }
     out->push_back(d);
   }
 }
@@ -122,14 +148,14 @@ void HandObjectDistances(const HandModel& model, const HandData& data,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
   ObjectDistancesImpl(
       model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
-      options, out);
+      object.distance_field(), options, out);
 }
 
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
   ObjectDistancesImpl(
-      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); }, object,
       options, out);
 }
 

@@ -145,8 +145,9 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
 }
 
 // The grouped, pruned sample search returns exactly the brute-force minimum over all samples
-// (pruning uses the 1-Lipschitz bound of the signed distance), on a YCB scan for random hand
-// poses near it.
+// (pruning uses the 1-Lipschitz bound of the signed distance) and over minus the depth of every
+// scan vertex inside the hull (tree-pruned in the library, all vertices and planes here), on a
+// YCB scan for random hand poses near it.
 TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
   const HandModel m = LoadHand("barrett8");
   const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
@@ -157,6 +158,7 @@ TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
   HandObjectOptions options;
   options.cutoff_m = 1.0;
   std::vector<LinkDistance> out;
+  int vertices_inside = 0;
   for (int t = 0; t < 4; ++t) {
     Eigen::VectorXd q(8);
     for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
@@ -171,8 +173,106 @@ TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
       double brute = std::numeric_limits<double>::infinity();
       for (int s = 0; s < p.cols(); ++s)
         brute = std::min(brute, can.SignedDistance(p.col(s)).distance);
-      EXPECT_EQ(ld.distance, brute) << m.link(ld.link).name;
+      const LinkHull& hull = m.link(ld.link).hull;
+      const Eigen::Isometry3d X_LO = (X * d.X_HL[ld.link]).inverse();
+      for (int v = 0; v < can.mesh().num_vertices(); ++v) {
+        const Eigen::Vector3d p_L = X_LO * can.mesh().vertices.col(v);
+        double depth = std::numeric_limits<double>::infinity();
+        for (int f = 0; f < hull.planes.cols(); ++f) {
+          depth = std::min(depth, -(hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f)));
+        }
+        if (depth > 0) brute = std::min(brute, -depth), ++vertices_inside;
+      }
+      EXPECT_NEAR(ld.distance, brute, 1e-15) << m.link(ld.link).name;
     }
+  }
+  EXPECT_GT(vertices_inside, 0);  // the poses do put scan vertices inside some hull
+}
+
+// A needle (1 x 1 mm, 5 cm long) poked 2 mm deep into the middle of a fingertip hull's largest
+// face, along the face normal. The hull samples are ~6 mm apart, so they can all lie outside the
+// needle; the needle's tip corners are inside at depth exactly 2 mm (their distance to that face,
+// the nearest one, checked below). The reported distance is -2 mm with the tip as witness, and
+// its gradient matches central differences of the same witness's depth behind the same face.
+TEST(HandCollision, ThinFeatureBetweenSamplesIsFoundByItsVertices) {
+  const HandModel m = LoadHand("barrett8");
+  HandData d(m), dp(m);
+  const Eigen::VectorXd q = 0.4 * (m.q_lower() + m.q_upper());
+  ForwardKinematics(m, q, &d);
+  const Eigen::Isometry3d X = HandAbove(0.3);
+  const int link = m.LinkIndex("bh_finger_13_link");
+  const LinkHull& hull = m.link(link).hull;
+  int face = 0;
+  double area = 0;
+  for (int t = 0; t < hull.triangles.cols(); ++t) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t)),
+                          b = hull.vertices.col(hull.triangles(1, t)),
+                          c = hull.vertices.col(hull.triangles(2, t));
+    if ((b - a).cross(c - a).norm() > area) area = (b - a).cross(c - a).norm(), face = t;
+  }
+  Eigen::Vector3d centroid_L = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) centroid_L += hull.vertices.col(hull.triangles(k, face)) / 3;
+  const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, face)),
+                        b = hull.vertices.col(hull.triangles(1, face)),
+                        c = hull.vertices.col(hull.triangles(2, face));
+  const Eigen::Vector3d n_L = (b - a).cross(c - a).normalized();
+  const double depth = 0.002, length = 0.05, width = 0.001;
+  const Eigen::Isometry3d X_OL = X * d.X_HL[link];
+  // The needle's axis is the face normal; its tip is `depth` behind the face.
+  meshes::Primitive needle{meshes::Box{Eigen::Vector3d(width, width, length)},
+                           Eigen::Isometry3d::Identity()};
+  needle.X_OP.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), X_OL.linear() * n_L)
+          .toRotationMatrix();
+  needle.X_OP.translation() =
+      X_OL * (centroid_L - depth * n_L) + needle.X_OP.linear().col(2) * (length / 2);
+  const meshes::ObjectModel object = meshes::ObjectModel::FromPrimitive(needle, "needle");
+  // Precondition: the tip corners are nearer to this face than to any other plane of the hull.
+  const Eigen::Isometry3d X_LO = X_OL.inverse();
+  for (int v = 0; v < object.mesh().num_vertices(); ++v) {
+    const Eigen::Vector3d p_L = X_LO * object.mesh().vertices.col(v);
+    if (std::abs(n_L.dot(p_L - centroid_L) + depth) > 1e-9) continue;  // not a tip corner
+    for (int f = 0; f < hull.planes.cols(); ++f) {
+      ASSERT_GE(-(hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f)), depth - 1e-12);
+    }
+  }
+  HandObjectOptions options;
+  options.cutoff_m = 1.0;
+  std::vector<LinkDistance> out;
+  HandObjectDistances(m, d, X, object, options, &out);
+  const LinkDistance* ld = nullptr;
+  for (const LinkDistance& x : out) {
+    if (x.link == link) ld = &x;
+  }
+  ASSERT_NE(ld, nullptr);
+  EXPECT_NEAR(ld->distance, -depth, 1e-12);
+  EXPECT_NEAR(n_L.dot(X_LO * ld->p_other - centroid_L), -depth, 1e-12);  // a tip corner
+  EXPECT_NEAR(n_L.dot(ld->p_L - centroid_L), 0, 1e-12);                  // on the face
+  EXPECT_NEAR((X_OL * ld->p_L - ld->p_link).norm(), 0, 1e-12);
+  // Gradient: the depth of the fixed witness vertex behind the face moving with the link.
+  DofGradient g_q;
+  Eigen::Matrix<double, 1, 6> g_xi;
+  ObjectDistanceGradient(m, d, X, *ld, &g_q, &g_xi);
+  auto distance_of_witness = [&](const HandData& data, const Eigen::Isometry3d& Xo) {
+    return n_L.dot((Xo * data.X_HL[link]).inverse() * ld->p_other - centroid_L);
+  };
+  const double h = 1e-6;
+  for (int i = 0; i < m.num_dofs(); ++i) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    ForwardKinematics(m, qp, &dp, FkLevel::kPoses);
+    const double fp = distance_of_witness(dp, X);
+    ForwardKinematics(m, qm, &dp, FkLevel::kPoses);
+    const double fm = distance_of_witness(dp, X);
+    EXPECT_NEAR(g_q[i], (fp - fm) / (2 * h), 1e-6) << "dof " << i;
+  }
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
+    xi[k] = h;
+    const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
+    const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
+    EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << "xi " << k;
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
+#include "meshes/signed_distance.h"
 #include "meshes/triangle_mesh.h"
 #include "tests/fuzz/fuzz_util.h"
 
@@ -51,6 +52,18 @@ void CheckObject(const TriangleMesh& mesh, const MeshLoadReport& report) {
     TRIGRASP_FUZZ_CHECK(std::isfinite(sd.distance));
     TRIGRASP_FUZZ_CHECK(sd.gradient.allFinite() && sd.closest_point.allFinite());
   }
+  // Vertices inside the bounding box's six planes (the penetration query of the hand links): all
+  // of them are, at a finite depth no larger than half the box's smallest extent.
+  Eigen::Matrix4Xd planes(4, 6);
+  for (int a = 0; a < 3; ++a) {
+    planes.col(2 * a) << Eigen::Vector3d::Unit(a), -box.max()[a];
+    planes.col(2 * a + 1) << -Eigen::Vector3d::Unit(a), box.min()[a];
+  }
+  const auto inside =
+      object.distance_field().DeepestVertexInside(planes, Eigen::Isometry3d::Identity(), box);
+  TRIGRASP_FUZZ_CHECK(std::isfinite(inside.depth) && inside.depth >= 0);
+  TRIGRASP_FUZZ_CHECK(inside.depth <= 0.5 * box.sizes().minCoeff() * (1 + 1e-12));
+  TRIGRASP_FUZZ_CHECK(inside.vertex >= -1 && inside.vertex < object.mesh().num_vertices());
   // The virtual primitive the planner fits (a flat or degenerate hull throws invalid_argument).
   trigrasp::meshes::FitOptions fit_options;
   fit_options.surface_samples = 64;  // few samples: the fuzzer checks robustness, not accuracy

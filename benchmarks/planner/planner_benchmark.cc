@@ -50,7 +50,11 @@ struct Config {
   // J-vs-time budgets [ms], read off the equal-time run's trace (free, so dense).
   std::vector<double> ladder = {2, 5, 10, 25, 50, 100, 250, 500, 1000};
   bool physics = true;
-  std::string only;  // substring filter on object names
+  std::string only;     // substring filter on object names
+  std::string classes;  // comma list of object classes, "" = all
+  // Physics replay settings (defaults: the issue-7 protocol); stress runs raise the load.
+  double push_g = 1.0;  // push force in units of the object's weight
+  double sliding_friction = 0.6;
   std::string planners = "optimize,random";
 };
 
@@ -117,11 +121,14 @@ std::string Num(double x, int precision = 4) {
   return s.str();
 }
 
-void Validate(const kinematics::HandModel& hand, const physics::PhysicsObject& object,
-              const taxonomy::PlannedGrasp& grasp, Run* r) {
+void Validate(const Config& cfg, const kinematics::HandModel& hand,
+              const physics::PhysicsObject& object, const taxonomy::PlannedGrasp& grasp, Run* r) {
   const auto t0 = std::chrono::steady_clock::now();
+  physics::ValidationOptions options;
+  options.push_acceleration = 9.81 * cfg.push_g;
+  options.sliding_friction = cfg.sliding_friction;
   const physics::ValidationResult v =
-      physics::ValidateGrasp(hand, object, grasp.X_OH, hand.JointValues(grasp.q));
+      physics::ValidateGrasp(hand, object, grasp.X_OH, hand.JointValues(grasp.q), options);
   r->physics_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   r->validated = true;
@@ -240,9 +247,10 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
   f << "Hand `" << cfg.hand << "`, " << cfg.seeds << " seed(s) per object, equal time budget "
     << cfg.time_ms << " ms, equal evaluation budget " << cfg.evaluations
     << " quality evaluations (time cap 30 s)" << (cfg.smoke ? ", **smoke mode**" : "")
-    << ". Accepted grasps are replayed in MuJoCo (1 g pushes along ±x, ±y, ±z, held if the "
-       "object moves < 2 cm and turns < 15°). Wall time "
-    << Num(wall_s, 3) << " s.\n\n";
+    << ". Accepted grasps are replayed in MuJoCo (" << cfg.push_g
+    << " g pushes along ±x, ±y, ±z, sliding friction " << cfg.sliding_friction
+    << ", held if the object moves < 2 cm and turns < 15°). Wall time " << Num(wall_s, 3)
+    << " s.\n\n";
   f << "J: median over accepted grasps (contract §3; `inf` when d = 0). Time to first: when the "
        "equal-time run's anytime trace (both planners' `on_improvement`) first held an accepted "
        "grasp. J vs time: the best J of that trace within each of ";
@@ -358,6 +366,13 @@ int Main(int argc, char** argv) {
                  "Budgets [ms] at which the J-vs-time ladder reads the time run's trace");
   app.add_option("--only", cfg.only, "Only objects whose name contains this");
   app.add_option("--planners", cfg.planners, "Comma list: optimize,random");
+  app.add_option("--classes", cfg.classes,
+                 "Comma list of object classes (box,sphere,cylinder,cone,procedural,ycb); all");
+  app.add_option("--push-g", cfg.push_g,
+                 "Physics: push force in object weights (1; stress runs raise it)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--friction", cfg.sliding_friction, "Physics: sliding friction (0.6)")
+      ->check(CLI::PositiveNumber);
   bool no_physics = false;
   app.add_flag("--no-physics", no_physics, "Skip the MuJoCo replay");
   try {
@@ -390,6 +405,10 @@ int Main(int argc, char** argv) {
   std::vector<Run> runs;
   for (const ObjectCase& oc : AllObjects(cfg)) {
     if (!cfg.only.empty() && oc.name.find(cfg.only) == std::string::npos) continue;
+    if (!cfg.classes.empty() &&
+        ("," + cfg.classes + ",").find("," + oc.klass + ",") == std::string::npos) {
+      continue;
+    }
     const meshes::ObjectModel object = meshes::LoadObject(oc.source);
     const meshes::Primitive vp = taxonomy::VirtualPrimitive(object);
     std::optional<physics::PhysicsObject> phys;
@@ -429,7 +448,7 @@ int Main(int argc, char** argv) {
         t.run.budget_value = cfg.time_ms;
         t.run.time_to_first_ms =
             trace.empty() ? std::numeric_limits<double>::quiet_NaN() : trace.front().time_ms;
-        if (phys && t.grasp) Validate(hand, *phys, *t.grasp, &t.run);
+        if (phys && t.grasp) Validate(cfg, hand, *phys, *t.grasp, &t.run);
         runs.push_back(t.run);
         // Equal evaluation budget (validated; 30 s time cap as a safety net).
         PlanWithGrasp e = Plan(planner, object, vp, hand, 30000, cfg.evaluations, seed);
@@ -437,7 +456,7 @@ int Main(int argc, char** argv) {
         e.run.klass = oc.klass;
         e.run.budget = "evals";
         e.run.budget_value = static_cast<double>(cfg.evaluations);
-        if (phys && e.grasp) Validate(hand, *phys, *e.grasp, &e.run);
+        if (phys && e.grasp) Validate(cfg, hand, *phys, *e.grasp, &e.run);
         runs.push_back(e.run);
         std::cerr << ' ' << planner[0] << seed << (t.run.accepted ? '+' : '-')
                   << (t.run.validated ? (t.run.held ? 'H' : 'D') : '.') << std::flush;

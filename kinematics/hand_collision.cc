@@ -25,7 +25,6 @@ void CheckData(const HandModel& model, const HandData& data, const char* where) 
   }
 }
 
-/// Min over each link's hull samples of the object's signed distance (see header).
 /// The object's mesh vertices inside the hull (see MeshDistanceField::DeepestVertexInside): the
 /// hull samples alone miss a thin feature, e.g. a bowl's rim, that enters between them.
 void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
@@ -46,6 +45,8 @@ void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
   d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
 }
 
+/// Min over each link's hull samples of the object's signed distance, and the vertex
+/// penetration above (see header).
 template <typename SignedDistanceFn>
 void ObjectDistancesImpl(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,

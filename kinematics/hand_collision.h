@@ -1,8 +1,9 @@
 #pragma once
 // Collision geometry of the hand: link convex hulls against an object (signed distance of the
-// object evaluated on hull sample points), against a table plane, and finger against finger
-// (hull-hull signed distance). Distances come with witness points and gradients w.r.t. q and the
-// wrist twist (the parametrisation of ApplyWristTwist in forward_kinematics.h).
+// object evaluated on hull sample points, and object vertices inside the hulls), against a table
+// plane, and finger against finger (hull-hull signed distance). Distances come with witness points
+// and gradients w.r.t. q and the wrist twist (the parametrisation of ApplyWristTwist in
+// forward_kinematics.h).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -49,7 +50,11 @@ struct HandObjectOptions {
 };
 
 /// Signed distance of every link (with a hull) to the object: the minimum over the hull's sample
-/// points (LinkHull::samples) of the object's signed distance. One entry per link with a hull,
+/// points (LinkHull::samples) of the object's signed distance, and, when the hull's bounding sphere
+/// reaches the object, minus the depth of the object's deepest mesh vertex inside the hull (its
+/// distance to the nearest hull facet; the witness is then that vertex and that facet, direction
+/// minus the facet normal). The second part catches thin features, e.g. a bowl's rim, that enter
+/// the hull between samples. One entry per link with a hull,
 /// in link order, appended to *out after clearing it (no allocation once out has the capacity).
 /// Data must hold FK for the current q; X_OH places the hand in the object frame.
 void HandObjectDistances(const HandModel& model, const HandData& data,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
@@ -100,6 +101,36 @@ TEST(HandCollision, TableDistanceMatchesRawMeshVertices) {
   }
 }
 
+// Central differences (h = 1e-6) of distance_of_witness(data, X_OH) in every dof of q and every
+// wrist-twist component against the analytic gradients g_q, g_xi at (q, X); `what` names the case.
+template <typename DistanceOfWitness>
+void ExpectGradientMatchesCentralDifferences(const HandModel& m, const Eigen::VectorXd& q,
+                                             const Eigen::Isometry3d& X, const DofGradient& g_q,
+                                             const Eigen::Matrix<double, 1, 6>& g_xi,
+                                             const DistanceOfWitness& distance_of_witness,
+                                             const std::string& what) {
+  const double h = 1e-6;
+  HandData d(m), dp(m);
+  ForwardKinematics(m, q, &d, FkLevel::kPoses);
+  for (int i = 0; i < m.num_dofs(); ++i) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    ForwardKinematics(m, qp, &dp, FkLevel::kPoses);
+    const double fp = distance_of_witness(dp, X);
+    ForwardKinematics(m, qm, &dp, FkLevel::kPoses);
+    const double fm = distance_of_witness(dp, X);
+    EXPECT_NEAR(g_q[i], (fp - fm) / (2 * h), 1e-6) << what << " dof " << i;
+  }
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
+    xi[k] = h;
+    const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
+    const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
+    EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << what << " xi " << k;
+  }
+}
+
 // Gradients of an object distance vs central differences of the same witness (h = 1e-6; the
 // witness vertex does not change for such a small step, so the distance is smooth there and the
 // error is round-off ~1e-16 / 1e-6).
@@ -107,7 +138,7 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
   const HandModel m = LoadHand("barrett8");
   meshes::Primitive sphere{meshes::Sphere{0.04}, Eigen::Isometry3d::Identity()};
   const meshes::ObjectModel object = meshes::ObjectModel::FromPrimitive(sphere, "sphere");
-  HandData d(m), dp(m);
+  HandData d(m);
   Eigen::VectorXd q = 0.4 * (m.q_lower() + m.q_upper());
   ForwardKinematics(m, q, &d);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -116,7 +147,6 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
   options.cutoff_m = 1.0;
   std::vector<LinkDistance> dist;
   HandObjectDistances(m, d, X, object, options, &dist);
-  const double h = 1e-6;
   for (const LinkDistance& ld : dist) {
     DofGradient g_q;
     Eigen::Matrix<double, 1, 6> g_xi;
@@ -124,23 +154,8 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
     auto distance_of_witness = [&](const HandData& data, const Eigen::Isometry3d& Xo) {
       return object.SignedDistance(Xo * data.X_HL[ld.link] * ld.p_L).distance;
     };
-    for (int i = 0; i < m.num_dofs(); ++i) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[i] += h;
-      qm[i] -= h;
-      ForwardKinematics(m, qp, &dp, FkLevel::kPoses);
-      const double fp = distance_of_witness(dp, X);
-      ForwardKinematics(m, qm, &dp, FkLevel::kPoses);
-      const double fm = distance_of_witness(dp, X);
-      EXPECT_NEAR(g_q[i], (fp - fm) / (2 * h), 1e-6) << m.link(ld.link).name << " dof " << i;
-    }
-    for (int k = 0; k < 6; ++k) {
-      Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
-      xi[k] = h;
-      const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
-      const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
-      EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << m.link(ld.link).name << " xi " << k;
-    }
+    ExpectGradientMatchesCentralDifferences(m, q, X, g_q, g_xi, distance_of_witness,
+                                            m.link(ld.link).name);
   }
 }
 
@@ -196,7 +211,7 @@ TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
 // its gradient matches central differences of the same witness's depth behind the same face.
 TEST(HandCollision, ThinFeatureBetweenSamplesIsFoundByItsVertices) {
   const HandModel m = LoadHand("barrett8");
-  HandData d(m), dp(m);
+  HandData d(m);
   const Eigen::VectorXd q = 0.4 * (m.q_lower() + m.q_upper());
   ForwardKinematics(m, q, &d);
   const Eigen::Isometry3d X = HandAbove(0.3);
@@ -256,24 +271,7 @@ TEST(HandCollision, ThinFeatureBetweenSamplesIsFoundByItsVertices) {
   auto distance_of_witness = [&](const HandData& data, const Eigen::Isometry3d& Xo) {
     return n_L.dot((Xo * data.X_HL[link]).inverse() * ld->p_other - centroid_L);
   };
-  const double h = 1e-6;
-  for (int i = 0; i < m.num_dofs(); ++i) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp[i] += h;
-    qm[i] -= h;
-    ForwardKinematics(m, qp, &dp, FkLevel::kPoses);
-    const double fp = distance_of_witness(dp, X);
-    ForwardKinematics(m, qm, &dp, FkLevel::kPoses);
-    const double fm = distance_of_witness(dp, X);
-    EXPECT_NEAR(g_q[i], (fp - fm) / (2 * h), 1e-6) << "dof " << i;
-  }
-  for (int k = 0; k < 6; ++k) {
-    Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
-    xi[k] = h;
-    const double fp = distance_of_witness(d, ApplyWristTwist(X, xi));
-    const double fm = distance_of_witness(d, ApplyWristTwist(X, -xi));
-    EXPECT_NEAR(g_xi[k], (fp - fm) / (2 * h), 1e-6) << "xi " << k;
-  }
+  ExpectGradientMatchesCentralDifferences(m, q, X, g_q, g_xi, distance_of_witness, "needle");
 }
 
 // A hand built so finger-finger distances are known in closed form: F1 is a 0.06 x 0.01 x 0.01

@@ -11,7 +11,7 @@ function(trigrasp_test name)
 endfunction()
 
 # Mirrors the library folders (benchmarks/ holds the physics-validation library).
-foreach(dir quality meshes kinematics taxonomy opt benchmarks cli python fuzz)
+foreach(dir quality meshes kinematics taxonomy opt dataset benchmarks cli python fuzz slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -57,6 +57,8 @@ find_package(urdfdom REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(mujoco 2.2.2 REQUIRED)
+enable_language(C)  # FindHDF5 probes its C component with the C compiler
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
 # Repository root on the include path: includes name the folder ("quality/ray_shooting.h").
@@ -76,8 +78,9 @@ function(trigrasp_library name)
     TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
 endfunction()
 
-# Library folders, in dependency order (quality, meshes -> kinematics -> taxonomy -> opt).
-foreach(dir quality meshes kinematics taxonomy opt)
+# Library folders, in dependency order (quality, meshes -> kinematics -> taxonomy -> opt;
+# dataset on taxonomy).
+foreach(dir quality meshes kinematics taxonomy opt dataset)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

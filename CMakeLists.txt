@@ -56,17 +56,38 @@ find_package(embree 3.13 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(mujoco 2.2.2 REQUIRED)
 enable_language(C)  # FindHDF5 probes its C component with the C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
+# MuJoCo is optional: without it trigrasp::physics is built without the replay (ValidateGrasp
+# throws, `trigrasp validate` exits 2 saying so) and the physics tests and the planner benchmark
+# are left out.
+find_package(mujoco 2.2.2 QUIET)
+if(mujoco_FOUND)
+  set(TRIGRASP_WITH_MUJOCO ON)
+else()
+  set(TRIGRASP_WITH_MUJOCO OFF)
+  message(WARNING "trigrasp: MuJoCo 2.2.2 not found (Debian package libmujoco-dev): building "
+                  "without the physics replay; `trigrasp validate` will exit 2, and the replay "
+                  "tests and the planner benchmark are not built")
+endif()
 
 # Repository root on the include path: includes name the folder ("quality/ray_shooting.h").
 set(TRIGRASP_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
-# trigrasp_library(NAME SOURCES ... DEPS ...): one library per folder, aliased trigrasp::NAME.
+# trigrasp_library(NAME [INTERFACE] SOURCES ... DEPS ... PRIVATE_DEPS ...): one library per
+# folder, aliased trigrasp::NAME; INTERFACE for a header-only one.
 function(trigrasp_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERFACE" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(ARG_INTERFACE)
+    add_library(trigrasp_${name} INTERFACE)
+    add_library(trigrasp::${name} ALIAS trigrasp_${name})
+    target_include_directories(trigrasp_${name} INTERFACE
+      $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}>)
+    target_compile_features(trigrasp_${name} INTERFACE cxx_std_17)
+    target_link_libraries(trigrasp_${name} INTERFACE ${ARG_DEPS})
+    return()
+  endif()
   add_library(trigrasp_${name} ${ARG_SOURCES})
   add_library(trigrasp::${name} ALIAS trigrasp_${name})
   target_include_directories(trigrasp_${name} PUBLIC
@@ -78,26 +99,19 @@ function(trigrasp_library name)
     TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
 endfunction()
 
-# Library folders, in dependency order (quality, meshes -> kinematics -> taxonomy -> opt;
-# dataset on taxonomy).
-foreach(dir quality meshes kinematics taxonomy opt dataset)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Library folders in dependency order: math; quality, meshes -> kinematics -> taxonomy -> opt ->
+# planning -> dataset; physics (kinematics, meshes) and json (the contract documents of all of
+# them); then the executable and the Python module on top.
+foreach(dir math quality meshes kinematics taxonomy opt planning dataset physics json cli)
+  add_subdirectory(${dir})
 endforeach()
+if(TRIGRASP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
-
-# benchmarks/ always builds its physics-validation library (used by `trigrasp validate`); the
-# benchmark binaries themselves sit behind TRIGRASP_BUILD_BENCHMARKS.
 if(TRIGRASP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-endif()
-add_subdirectory(benchmarks)
-
-add_subdirectory(cli)
-
-if(TRIGRASP_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
-  add_subdirectory(python)
+  add_subdirectory(benchmarks)
 endif()
 
 # Tests last: they may use every target above.

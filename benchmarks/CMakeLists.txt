@@ -7,15 +7,7 @@ function(trigrasp_benchmark name)
   target_compile_definitions(${name} PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
 endfunction()
 
-# Physics validation (MuJoCo) is a library: `trigrasp validate` and the planner benchmark use it.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/physics/CMakeLists.txt)
-  add_subdirectory(physics)
-endif()
-
-if(TRIGRASP_BUILD_BENCHMARKS)
-  foreach(dir quality meshes kinematics taxonomy opt planner)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-      add_subdirectory(${dir})
-    endif()
-  endforeach()
-endif()
+# Mirrors the library folders; planner/ holds the scaling benchmarks.
+foreach(dir quality meshes kinematics taxonomy planning planner)
+  add_subdirectory(${dir})
+endforeach()

@@ -1,7 +1,6 @@
 #pragma once
-// Helpers shared by the trigrasp commands: errors that end in exit 2, atomic output, JSON numbers.
+// Helpers shared by the trigrasp commands: errors that end in exit 2, output to stdout or a file.
 
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -19,8 +18,7 @@ struct ExitCode {
 };
 
 /// Writes `text` (plus a newline) to stdout when `path` is empty or "-", else atomically to `path`
-/// (a temporary file in the same folder, flushed, then renamed over the target). On failure the
-/// temporary is removed and a UsageError names the path.
+/// (json::WriteFileAtomically). On failure a UsageError names the path.
 void WriteOutput(const std::string& path, const std::string& text);
 
 /// Reads a whole file ("-" = stdin); throws UsageError naming the path when it cannot.
@@ -29,11 +27,5 @@ std::string ReadTextFile(const std::string& path);
 /// Prints "trigrasp: <line>" on stderr when stderr is a terminal and `quiet` is false: progress
 /// for people watching long work, never mixed into output that a script reads.
 void Progress(bool quiet, const std::string& line);
-
-/// JSON for a double: finite values as numbers, +/-inf and NaN as null (the contract has no NaN).
-nlohmann::json JsonNumber(double value);
-
-/// Serialises JSON the same way everywhere (2-space indent), so equal results give equal bytes.
-std::string Dump(const nlohmann::json& j);
 
 }  // namespace trigrasp::cli

@@ -5,8 +5,9 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/meshes_json.h"
 #include "cli/object_args.h"
+#include "json/meshes_json.h"
+#include "json/output.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
 
@@ -44,7 +45,7 @@ void AddFitCommand(CLI::App& app, ExitCode* code) {
     } catch (const std::invalid_argument& e) {
       throw UsageError("object '" + args->object + "': " + e.what());
     }
-    WriteOutput(args->out, Dump(FitResultToJson(fit)));
+    WriteOutput(args->out, json::Dump(json::FitResultToJson(fit)));
     code->value = 0;
   });
 }

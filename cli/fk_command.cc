@@ -7,7 +7,8 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/kinematics_json.h"
+#include "json/kinematics_json.h"
+#include "json/output.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
 
@@ -35,10 +36,10 @@ void RunFk(const FkArgs& args, ExitCode* code) {
   } catch (const nlohmann::json::exception& e) {
     throw UsageError("--joints: invalid JSON (" + std::string(e.what()) + ")");
   }
-  const Eigen::VectorXd q = ParseHandJoints(hand, joints);
+  const Eigen::VectorXd q = json::ParseHandJoints(hand, joints);
   kinematics::HandData data(hand);
   kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
-  WriteOutput(args.out, Dump(HandFkJson(hand, data)));
+  WriteOutput(args.out, json::Dump(json::HandFkJson(hand, data)));
   code->value = 0;
 }
 

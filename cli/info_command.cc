@@ -5,8 +5,9 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/meshes_json.h"
 #include "cli/object_args.h"
+#include "json/meshes_json.h"
+#include "json/output.h"
 #include "meshes/object_model.h"
 
 namespace trigrasp::cli {
@@ -36,7 +37,7 @@ void AddInfoCommand(CLI::App& app, ExitCode* code) {
   cmd->footer(kInfoFooter);
   cmd->callback([args, cmd, code]() {
     const meshes::ObjectModel object = LoadObjectFromArgs(*cmd, *args);
-    WriteOutput(args->out, Dump(ObjectInfoToJson(object)));
+    WriteOutput(args->out, json::Dump(json::ObjectInfoToJson(object)));
     code->value = 0;
   });
 }

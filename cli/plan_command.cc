@@ -1,7 +1,7 @@
 // `trigrasp plan OBJECT [options]`: the best grasp of an object (contract §7).
 //
 // Structure: parse options -> PlanRequest (object, virtual primitive, hand, common settings) ->
-// the planner switch (RunPlanner: "random" = taxonomy::PlanRandom, "optimize" = opt/) ->
+// the planner switch (RunPlanner: "random" = planning::PlanRandom, "optimize" = opt/) ->
 // contract §7 JSON (cli/plan_json.h) -> optional viewer page.
 #include <cmath>
 #include <cstdint>
@@ -14,15 +14,16 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/plan_json.h"
-#include "cli/viewer_json.h"
+#include "json/output.h"
+#include "json/plan_json.h"
+#include "json/viewer_page.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
-#include "opt/synthesis.h"
-#include "taxonomy/grasp.h"
+#include "planning/acceptance.h"
+#include "planning/optimizer.h"
+#include "planning/random_planner.h"
 #include "taxonomy/grasp_type.h"
-#include "taxonomy/random_planner.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -93,8 +94,8 @@ std::vector<taxonomy::GraspType> ParseGraspTypes(const std::string& text) {
   return types;
 }
 
-taxonomy::PlanResult RunRandomPlanner(const PlanRequest& r, nlohmann::json* settings) {
-  taxonomy::RandomPlannerOptions o;
+planning::PlanResult RunRandomPlanner(const PlanRequest& r, nlohmann::json* settings) {
+  planning::RandomPlannerOptions o;
   o.grasp_types = r.grasp_types;
   o.trials_per_type = r.args->trials;
   o.max_rounds = r.args->rounds;
@@ -112,12 +113,12 @@ taxonomy::PlanResult RunRandomPlanner(const PlanRequest& r, nlohmann::json* sett
   (*settings)["max_rounds"] = o.max_rounds;
   (*settings)["perturbation"] = o.perturbation;
   (*settings)["j_threshold"] = o.j_threshold;
-  return taxonomy::PlanRandom(*r.object, r.primitive, *r.hand, o);
+  return planning::PlanRandom(*r.object, r.primitive, *r.hand, o);
 }
 
 // ---- optimize planner (owned by the optimisation engineer, issue 6) ----
-taxonomy::PlanResult RunOptimizePlanner(const PlanRequest& r, nlohmann::json* settings) {
-  opt::SynthesisOptions o;
+planning::PlanResult RunOptimizePlanner(const PlanRequest& r, nlohmann::json* settings) {
+  planning::SynthesisOptions o;
   o.friction = r.quality.friction;
   o.cone_edges = r.quality.cone_edges;
   o.grasp_types = r.grasp_types;
@@ -129,13 +130,13 @@ taxonomy::PlanResult RunOptimizePlanner(const PlanRequest& r, nlohmann::json* se
   if (!o.IsValid(&error)) throw UsageError("plan --planner optimize: " + error);
   (*settings)["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
   (*settings)["ipopt_stage"] = o.run_ipopt_stage;
-  opt::SynthesisResult result = opt::BestGrasp(*r.object, r.primitive, *r.hand, o);
+  planning::SynthesisResult result = planning::BestGrasp(*r.object, r.primitive, *r.hand, o);
   return std::move(result.plan);
 }
 // ---- end of the optimize planner ----
 
 // The planner switch.
-taxonomy::PlanResult RunPlanner(const std::string& planner, const PlanRequest& request,
+planning::PlanResult RunPlanner(const std::string& planner, const PlanRequest& request,
                                 nlohmann::json* settings) {
   if (planner == "random") return RunRandomPlanner(request, settings);
   if (planner == "optimize") return RunOptimizePlanner(request, settings);
@@ -207,18 +208,18 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
   }
   if (a.table) settings["z_table"] = r.z_table;
 
-  const taxonomy::PlanResult result = RunPlanner(a.planner, r, &settings);
+  const planning::PlanResult result = RunPlanner(a.planner, r, &settings);
 
-  PlanJsonContext context;
+  json::PlanJsonContext context;
   context.hand_name = a.hand;
   context.planner = a.planner;
   context.settings = settings;
   context.primitive = r.primitive;
   context.fit_score = r.fit_score;
-  const nlohmann::json plan = PlanResultToJson(result, object, hand, context);
-  WriteOutput(a.out, Dump(plan));
-  if (!a.html.empty()) WriteGraspPage(a.html, plan, object, &hand);
-  code->value = result.status == taxonomy::PlanStatus::kSuccess ? 0 : 1;
+  const nlohmann::json plan = json::PlanResultToJson(result, object, hand, context);
+  WriteOutput(a.out, json::Dump(plan));
+  if (!a.html.empty()) WriteOutput(a.html, json::GraspPageHtml(plan, object, &hand));
+  code->value = result.status == planning::PlanStatus::kSuccess ? 0 : 1;
 }
 
 }  // namespace

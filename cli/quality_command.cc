@@ -6,7 +6,8 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/quality_json.h"
+#include "json/output.h"
+#include "json/quality_json.h"
 
 namespace trigrasp::cli {
 
@@ -46,13 +47,13 @@ void AddQualityCommand(CLI::App& app, ExitCode* code) {
     const std::string text = ReadTextFile(args->input);
     nlohmann::json result;
     try {
-      result = EvaluateQualityRequest(ParseQualityRequestText(text));
+      result = json::EvaluateQualityRequest(json::ParseQualityRequestText(text));
     } catch (const UsageError& e) {
       throw UsageError(source + ": " + e.what());
     } catch (const std::invalid_argument& e) {
       throw UsageError(source + ": " + e.what());
     }
-    WriteOutput(args->out, Dump(result));
+    WriteOutput(args->out, json::Dump(result));
     code->value = 0;
   });
 }

@@ -7,13 +7,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "benchmarks/physics/grasp_validation.h"
-#include "benchmarks/physics/physics_object.h"
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/physics_json.h"
+#include "json/output.h"
+#include "json/physics_json.h"
 #include "kinematics/hand_model.h"
 #include "meshes/primitives.h"
+#include "physics/grasp_validation.h"
+#include "physics/physics_object.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -38,6 +39,10 @@ std::string ResolveSource(const std::string& source, const std::string& plan_pat
 }
 
 void RunValidate(const ValidateArgs& args, ExitCode* code) {
+  if (!physics::MujocoAvailable()) {
+    throw UsageError(
+        "validate: this trigrasp was built without MuJoCo (install libmujoco-dev and reconfigure)");
+  }
   const std::string& what = args.plan_path == "-" ? std::string("<stdin>") : args.plan_path;
   std::string error;
   if (!args.options.IsValid(&error)) throw UsageError(error);
@@ -47,10 +52,10 @@ void RunValidate(const ValidateArgs& args, ExitCode* code) {
   } catch (const nlohmann::json::exception& e) {
     throw UsageError(what + ": not valid JSON (" + e.what() + ")");
   }
-  PlanForValidation parsed;
+  json::PlanForValidation parsed;
   kinematics::HandModel hand = [&] {
     try {
-      parsed = ParsePlanForValidation(plan, what);
+      parsed = json::ParsePlanForValidation(plan, what);
       return kinematics::LoadHand(parsed.hand);
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
@@ -59,7 +64,7 @@ void RunValidate(const ValidateArgs& args, ExitCode* code) {
   Eigen::VectorXd joints;
   physics::PhysicsObject object;
   try {
-    joints = JointVectorFromNames(hand, parsed.joints, what);
+    joints = json::JointVectorFromNames(hand, parsed.joints, what);
     object = physics::LoadPhysicsObject(ResolveSource(parsed.object_source, args.plan_path));
   } catch (const std::invalid_argument& e) {
     throw UsageError(what + ": " + e.what());
@@ -70,12 +75,12 @@ void RunValidate(const ValidateArgs& args, ExitCode* code) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(what + ": " + e.what());
   }
-  nlohmann::json out = ValidationResultToJson(result);
+  nlohmann::json out = json::ValidationResultToJson(result);
   out["plan"] = args.plan_path;
   out["hand"] = parsed.hand;
-  out["object"] = PhysicsObjectToJson(object);
-  out["settings"] = ValidationOptionsToJson(args.options);
-  WriteOutput(args.out, Dump(out));
+  out["object"] = json::PhysicsObjectToJson(object);
+  out["settings"] = json::ValidationOptionsToJson(args.options);
+  WriteOutput(args.out, json::Dump(out));
   code->value = result.held ? 0 : 1;
 }
 

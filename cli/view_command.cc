@@ -8,7 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "cli/viewer_json.h"
+#include "json/viewer_page.h"
 
 namespace trigrasp::cli {
 
@@ -48,15 +48,17 @@ void RunView(const ViewArgs& args) {
   if (args.plan_path != "-") {
     base_dir = std::filesystem::path(args.plan_path).parent_path().string();
   }
-  GraspPageOptions options;
+  json::GraspPageOptions options;
   options.title = args.title;
+  std::string page;
   try {
-    WriteGraspPage(out, plan, base_dir, options);
+    page = json::GraspPageHtml(plan, base_dir, options);
   } catch (const std::invalid_argument& e) {
     throw UsageError("'" + args.plan_path + "': " + e.what());
   } catch (const nlohmann::json::exception& e) {  // a field of the wrong JSON type
     throw UsageError("'" + args.plan_path + "': " + e.what());
   }
+  WriteOutput(out, page);
   if (!args.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
 }
 

@@ -14,7 +14,7 @@ Eigen::Vector4d QuaternionWxyz(const Eigen::Isometry3d& X) {
   return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
 }
 
-GraspRecord MakeGraspRecord(const taxonomy::PlannedGrasp& grasp,
+GraspRecord MakeGraspRecord(const planning::PlannedGrasp& grasp,
                             const kinematics::HandModel& hand) {
   if (grasp.q.size() != hand.num_dofs()) {
     throw std::invalid_argument("grasp.q: " + std::to_string(grasp.q.size()) + " values for " +
@@ -28,7 +28,7 @@ GraspRecord MakeGraspRecord(const taxonomy::PlannedGrasp& grasp,
   r.quaternion_wxyz = QuaternionWxyz(grasp.X_OH);
   r.joints = hand.JointValues(grasp.q);
   r.contacts.reserve(grasp.contacts.size());
-  for (const taxonomy::GraspContact& c : grasp.contacts) {
+  for (const planning::GraspContact& c : grasp.contacts) {
     r.contacts.push_back({c.finger, c.link, c.p_OC, c.nhat_OC});
   }
   r.force_closure = grasp.quality.force_closure;

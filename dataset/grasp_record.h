@@ -7,7 +7,7 @@
 
 #include "dataset/grasp_file.h"
 #include "kinematics/hand_model.h"
-#include "taxonomy/grasp.h"
+#include "planning/plan_result.h"
 
 namespace trigrasp::dataset {
 
@@ -18,6 +18,6 @@ Eigen::Vector4d QuaternionWxyz(const Eigen::Isometry3d& X);
 /// value (hand.JointValues(grasp.q), in hand.joint_names() order, mimic joints included),
 /// contacts, quality and acceptance residuals; no physics verdict.
 /// @throws std::invalid_argument when grasp.q does not have hand.num_dofs() values.
-GraspRecord MakeGraspRecord(const taxonomy::PlannedGrasp& grasp, const kinematics::HandModel& hand);
+GraspRecord MakeGraspRecord(const planning::PlannedGrasp& grasp, const kinematics::HandModel& hand);
 
 }  // namespace trigrasp::dataset

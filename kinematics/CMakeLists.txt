@@ -10,5 +10,5 @@ set(TRIGRASP_KINEMATICS_SOURCES
 trigrasp_library(kinematics
   SOURCES ${TRIGRASP_KINEMATICS_SOURCES}
   DEPS Eigen3::Eigen trigrasp::meshes
-  PRIVATE_DEPS urdfdom::urdfdom_model Qhull::qhullcpp Qhull::qhull_r assimp::assimp
+  PRIVATE_DEPS trigrasp::math urdfdom::urdfdom_model Qhull::qhullcpp Qhull::qhull_r assimp::assimp
                nlohmann_json::nlohmann_json fcl)

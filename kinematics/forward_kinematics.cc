@@ -4,15 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "math/skew.h"
+
 namespace trigrasp::kinematics {
 
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 template <typename QVector>
 void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* data,
@@ -125,9 +121,9 @@ void PadInObjectFrame(const HandModel& model, const HandData& data, const Eigen:
   out->Jn_q.noalias() = R * k.Jn_q;
   (void)model;
   out->Jp_wrist.leftCols<3>().setIdentity();
-  out->Jp_wrist.rightCols<3>() = -Skew(out->p_OP - X_OH.translation());
+  out->Jp_wrist.rightCols<3>() = -math::Skew(out->p_OP - X_OH.translation());
   out->Jn_wrist.leftCols<3>().setZero();
-  out->Jn_wrist.rightCols<3>() = -Skew(out->nhat_OP);
+  out->Jn_wrist.rightCols<3>() = -math::Skew(out->nhat_OP);
 }
 
 void PointJacobian(const HandModel& model, const HandData& data, int link,

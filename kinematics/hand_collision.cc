@@ -11,6 +11,7 @@
 #include <string>
 
 #include "kinematics/forward_kinematics.h"
+#include "math/skew.h"
 #include "meshes/object_model.h"
 #include "meshes/signed_distance.h"
 
@@ -136,12 +137,6 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
   }
 }
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 }  // namespace
 
 void HandObjectDistances(const HandModel& model, const HandData& data,
@@ -199,7 +194,7 @@ void ObjectDistanceGradient(const HandModel& model, const HandData& data,
   if (d_dxi) {
     // d p_O / d xi = [I, -[p_O - t_OH]x]  (ApplyWristTwist).
     d_dxi->leftCols<3>() = d.direction.transpose();
-    d_dxi->rightCols<3>() = -d.direction.transpose() * Skew(d.p_link - X_OH.translation());
+    d_dxi->rightCols<3>() = -d.direction.transpose() * math::Skew(d.p_link - X_OH.translation());
   }
 }
 

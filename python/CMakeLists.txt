@@ -13,5 +13,4 @@ set_target_properties(trigrasp_python PROPERTIES
   OUTPUT_NAME trigrasp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(trigrasp_python PRIVATE ${TRIGRASP_SOURCE_ROOT})
-target_link_libraries(trigrasp_python PRIVATE trigrasp_json)
-target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+target_link_libraries(trigrasp_python PRIVATE trigrasp::json trigrasp::planning)

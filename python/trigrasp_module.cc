@@ -1,6 +1,6 @@
 // Python bindings of trigrasp (contract §8): objects, hands, grasp quality, planning and the
 // viewer page. Results convert to the contract's JSON with to_dict() / to_json(), through the
-// same converters as the CLI (cli/*_json.h), so both print the same bytes.
+// same converters as the CLI (json/*_json.h), so both print the same bytes.
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -19,20 +19,20 @@
 #include <string>
 #include <vector>
 
-#include "cli/common.h"
-#include "cli/plan_json.h"
-#include "cli/quality_json.h"
-#include "cli/viewer_json.h"
+#include "json/output.h"
+#include "json/plan_json.h"
+#include "json/quality_json.h"
+#include "json/viewer_page.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
-#include "opt/synthesis.h"
+#include "planning/acceptance.h"
+#include "planning/optimizer.h"
+#include "planning/random_planner.h"
 #include "quality/grasp_quality.h"
-#include "taxonomy/grasp.h"
 #include "taxonomy/grasp_type.h"
-#include "taxonomy/random_planner.h"
 
 namespace py = pybind11;
 
@@ -45,7 +45,7 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 // JSON -> Python objects through the json module, so numbers and nulls read back exactly as
 // a Python program reading the CLI's output would see them.
 py::object ToPython(const json& j) {
-  return py::module_::import("json").attr("loads")(cli::Dump(j));
+  return py::module_::import("json").attr("loads")(trigrasp::json::Dump(j));
 }
 
 json FromPython(const py::handle& obj) {
@@ -70,7 +70,7 @@ Quality EvaluateQuality(const Points& points, const Points& normals, double fric
     throw std::invalid_argument("normals: " + std::to_string(normals.rows()) +
                                 " rows, but points has " + std::to_string(points.rows()));
   }
-  cli::QualityRequest request;
+  trigrasp::json::QualityRequest request;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     quality::Contact c;
     c.p_OC = points.row(i).transpose();
@@ -92,7 +92,7 @@ Quality EvaluateQuality(const Points& points, const Points& normals, double fric
                    : quality::DefaultTorqueScale(request.contacts, request.frame.center);
   Quality out;
   out.q = quality::EvaluateGraspQuality(request.contacts, request.options, request.frame);
-  out.j = cli::QualityToJson(out.q);
+  out.j = trigrasp::json::QualityToJson(out.q);
   return out;
 }
 
@@ -149,7 +149,7 @@ py::dict JointValues(const kinematics::HandModel& hand, const Eigen::VectorXd& q
 
 /// A plan: the library result, the contract §7 JSON, and the object and hand it refers to.
 struct Plan {
-  taxonomy::PlanResult result;
+  planning::PlanResult result;
   json j;
   meshes::ObjectModel object;
   kinematics::HandModel hand;
@@ -158,7 +158,7 @@ struct Plan {
 /// The planned grasp of a Plan, viewed through it (keeps the Plan alive).
 struct Grasp {
   std::shared_ptr<const Plan> plan;
-  const taxonomy::PlannedGrasp& g() const { return *plan->result.grasp; }
+  const planning::PlannedGrasp& g() const { return *plan->result.grasp; }
   const json& j() const { return plan->j["grasp"]; }
 };
 
@@ -255,11 +255,11 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
   }
   if (table) settings["z_table"] = z_table;
 
-  taxonomy::PlanResult result;
+  planning::PlanResult result;
   {
     py::gil_scoped_release release;  // planning is pure C++; let other Python threads run
     if (planner == "random") {
-      taxonomy::RandomPlannerOptions o;
+      planning::RandomPlannerOptions o;
       o.grasp_types = types;
       o.trials_per_type = trials;
       o.max_rounds = rounds;
@@ -278,9 +278,9 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
       settings["max_rounds"] = o.max_rounds;
       settings["perturbation"] = o.perturbation;
       settings["j_threshold"] = o.j_threshold;
-      result = taxonomy::PlanRandom(object, primitive, *hand, o);
+      result = planning::PlanRandom(object, primitive, *hand, o);
     } else {
-      opt::SynthesisOptions o;
+      planning::SynthesisOptions o;
       o.friction = friction;
       o.cone_edges = cone_edges;
       o.grasp_types = types;
@@ -292,20 +292,20 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
       if (!o.IsValid(&error)) throw std::invalid_argument("planner optimize: " + error);
       settings["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
       settings["ipopt_stage"] = o.run_ipopt_stage;
-      result = opt::BestGrasp(object, primitive, *hand, o).plan;
+      result = planning::BestGrasp(object, primitive, *hand, o).plan;
     }
   }
-  cli::PlanJsonContext context;
+  trigrasp::json::PlanJsonContext context;
   context.hand_name = hand_name;
   context.planner = planner;
   context.settings = settings;
   context.primitive = primitive;
   context.fit_score = fit_score;
-  json j = cli::PlanResultToJson(result, object, *hand, context);
+  json j = trigrasp::json::PlanResultToJson(result, object, *hand, context);
   return std::make_shared<const Plan>(Plan{std::move(result), std::move(j), object, *hand});
 }
 
-Points ContactRows(const taxonomy::PlannedGrasp& g, bool normals) {
+Points ContactRows(const planning::PlannedGrasp& g, bool normals) {
   Points out(static_cast<Eigen::Index>(g.contacts.size()), 3);
   for (size_t i = 0; i < g.contacts.size(); ++i) {
     out.row(static_cast<Eigen::Index>(i)) =
@@ -331,14 +331,6 @@ PYBIND11_MODULE(trigrasp, m) {
       "object; quaternions are [w, x, y, z]. Results have to_dict() (the CLI's JSON as Python\n"
       "objects) and to_json() (the CLI's exact text).";
 
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const cli::UsageError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
-
   // Quality.
   py::class_<Quality>(m, "GraspQuality", "Quality of one grasp (contract §3, §5).")
       .def_property_readonly("force_closure", [](const Quality& q) { return q.q.force_closure; })
@@ -351,7 +343,7 @@ PYBIND11_MODULE(trigrasp, m) {
       .def_property_readonly("s", [](const Quality& q) { return q.q.s; })
       .def_property_readonly("d", [](const Quality& q) { return q.q.d; })
       .def("to_dict", [](const Quality& q) { return ToPython(q.j); })
-      .def("to_json", [](const Quality& q) { return cli::Dump(q.j); })
+      .def("to_json", [](const Quality& q) { return trigrasp::json::Dump(q.j); })
       .def("__repr__", [](const Quality& q) {
         return "<trigrasp.GraspQuality force_closure=" +
                std::string(q.q.force_closure ? "True" : "False") + " J=" + std::to_string(q.q.J) +
@@ -498,10 +490,11 @@ PYBIND11_MODULE(trigrasp, m) {
                                for (const auto& c : g.g().contacts) l.push_back(c.link);
                                return l;
                              })
-      .def_property_readonly("quality",
-                             [](const Grasp& g) {
-                               return Quality{g.g().quality, cli::QualityToJson(g.g().quality)};
-                             })
+      .def_property_readonly(
+          "quality",
+          [](const Grasp& g) {
+            return Quality{g.g().quality, trigrasp::json::QualityToJson(g.g().quality)};
+          })
       .def_property_readonly("max_penetration_m",
                              [](const Grasp& g) { return g.g().max_penetration_m; })
       .def_property_readonly("max_reach_error_m",
@@ -514,7 +507,7 @@ PYBIND11_MODULE(trigrasp, m) {
       .def_property_readonly("message", [](const Plan& p) { return p.result.message; })
       .def_property_readonly(
           "success",
-          [](const Plan& p) { return p.result.status == taxonomy::PlanStatus::kSuccess; })
+          [](const Plan& p) { return p.result.status == planning::PlanStatus::kSuccess; })
       .def_property_readonly("grasp",
                              [](const std::shared_ptr<Plan>& p) -> py::object {
                                if (!p->result.grasp) return py::none();
@@ -525,12 +518,12 @@ PYBIND11_MODULE(trigrasp, m) {
       .def_property_readonly("hand", [](const Plan& p) { return p.hand; })
       .def("to_dict", [](const Plan& p) { return ToPython(p.j); })
       .def(
-          "to_json", [](const Plan& p) { return cli::Dump(p.j); },
+          "to_json", [](const Plan& p) { return trigrasp::json::Dump(p.j); },
           "the exact text `trigrasp plan` prints (without its final newline)")
       .def(
           "write_page",
           [](const Plan& p, const std::string& path) {
-            cli::WriteGraspPage(path, p.j, p.object, &p.hand);
+            trigrasp::json::WriteGraspPage(path, p.j, p.object, &p.hand);
           },
           py::arg("path"), "Writes the self-contained HTML viewer page of this plan.")
       .def("__repr__", [](const Plan& p) {
@@ -562,7 +555,7 @@ PYBIND11_MODULE(trigrasp, m) {
   m.def(
       "write_page",
       [](const py::object& plan, const std::string& path) {
-        cli::WriteGraspPage(path, FromPython(plan));
+        trigrasp::json::WriteGraspPage(path, FromPython(plan));
       },
       py::arg("plan"), py::arg("path"),
       "Writes the self-contained HTML viewer page for a plan dict (contract §7) to path.");

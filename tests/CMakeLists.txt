@@ -10,9 +10,8 @@ function(trigrasp_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-# Mirrors the library folders (benchmarks/ holds the physics-validation library).
-foreach(dir quality meshes kinematics taxonomy opt dataset benchmarks cli python fuzz slurm)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Mirrors the library folders.
+foreach(dir math quality meshes kinematics taxonomy opt planning dataset physics json cli python fuzz
+        slurm)
+  add_subdirectory(${dir})
 endforeach()

@@ -1,14 +1,10 @@
-// Costs of the preform map theta -> contacts (the optimiser's inner loop), of realising the hand
-// (IK + touch refinement) and of one random-planner query.
+// Cost of the preform map theta -> contacts (the optimiser's inner loop).
 
 #include <benchmark/benchmark.h>
 
-#include "kinematics/hand_data.h"
-#include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "meshes/primitive_fit.h"
 #include "taxonomy/preform.h"
-#include "taxonomy/random_planner.h"
-#include "taxonomy/realize.h"
 
 namespace trigrasp::taxonomy {
 namespace {
@@ -16,7 +12,8 @@ namespace {
 // theta -> rays -> ray casts -> contacts; `spec` selects the object (analytic or mesh).
 void ContactsOn(benchmark::State& state, const char* spec, GraspType type) {
   const meshes::ObjectModel object = meshes::LoadObject(spec);
-  const meshes::Primitive prim = VirtualPrimitive(object);
+  const meshes::Primitive prim =
+      object.analytic() ? *object.analytic() : meshes::FitPrimitive(object).best;
   const Preform preform(type, prim, 0);
   PreformVector theta = preform.central();
   PreformContacts contacts;
@@ -32,38 +29,6 @@ void BM_ContactsSphereAnalytic(benchmark::State& s) {
 void BM_ContactsFlaskMesh(benchmark::State& s) { ContactsOn(s, "flask", GraspType::kSpherical); }
 BENCHMARK(BM_ContactsSphereAnalytic);
 BENCHMARK(BM_ContactsFlaskMesh);
-
-void BM_RealizeGraspCylinderPinch(benchmark::State& state) {
-  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
-  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  const Preform preform(GraspType::kPinch, VirtualPrimitive(object), 0, ComputeHandLayout(hand));
-  PreformContacts contacts;
-  preform.ComputeContacts(object, preform.central(), &contacts);
-  kinematics::HandData data(hand);
-  RealizeOptions options;
-  kinematics::IkResult ik;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        RealizeGrasp(hand, preform, preform.central(), contacts, options, &data, &ik));
-  }
-  state.counters["ik_iterations"] = ik.iterations;
-}
-BENCHMARK(BM_RealizeGraspCylinderPinch)->Unit(benchmark::kMicrosecond);
-
-void BM_PlanRandomBox(benchmark::State& state) {
-  const meshes::ObjectModel object = meshes::LoadObject("box:0.06,0.04,0.2");
-  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  const meshes::Primitive prim = VirtualPrimitive(object);
-  RandomPlannerOptions options;
-  long evaluations = 0;
-  for (auto _ : state) {
-    const PlanResult r = PlanRandom(object, prim, hand, options);
-    evaluations = r.stats.quality_evaluations;
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["evaluations"] = static_cast<double>(evaluations);
-}
-BENCHMARK(BM_PlanRandomBox)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace trigrasp::taxonomy

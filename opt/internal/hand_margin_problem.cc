@@ -6,17 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "math/skew.h"
+
 namespace trigrasp::opt::internal {
-namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-}  // namespace
-
 Eigen::Matrix3Xd FarthestPointSubsample(const Eigen::Matrix3Xd& points, int count) {
   const int n = static_cast<int>(points.cols());
   if (n <= count) return points;
@@ -37,7 +29,7 @@ Eigen::Matrix3Xd FarthestPointSubsample(const Eigen::Matrix3Xd& points, int coun
 
 Eigen::Matrix3d So3LeftJacobian(const Eigen::Vector3d& phi) {
   const double th = phi.norm();
-  const Eigen::Matrix3d K = Skew(phi);
+  const Eigen::Matrix3d K = math::Skew(phi);
   double a, b;  // (1 − cos θ)/θ², (θ − sin θ)/θ³
   if (th < 1e-4) {
     a = 0.5 - th * th / 24.0;
@@ -173,7 +165,7 @@ bool HandMarginProblem::Evaluate(const Eigen::VectorXd& z, std::vector<ContactJe
     const Eigen::Vector3d p_H = X_OH.inverse() * p_O;
     kinematics::PointJacobian(hand_, data_, link, p_H, &J_point_);
     dg_dz->block(row, 0, 1, 3) = dir.transpose();
-    dg_dz->block(row, 3, 1, 3) = -dir.transpose() * Skew(p_O - X_OH.translation()) * Jl;
+    dg_dz->block(row, 3, 1, 3) = -dir.transpose() * math::Skew(p_O - X_OH.translation()) * Jl;
     dg_dz->block(row, 6, 1, nd_) = dir.transpose() * X_OH.linear() * J_point_;
   };
   int row0 = 2 * nc;

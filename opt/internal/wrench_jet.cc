@@ -3,17 +3,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "math/skew.h"
+
 namespace trigrasp::opt::internal {
-namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-}  // namespace
-
 void ContactWrenchJets(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                        const WrenchSettings& settings, std::vector<WrenchJet>* jets) {
   const int m = settings.cone_edges;
@@ -30,9 +22,9 @@ void ContactWrenchJets(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
   const Eigen::Vector3d t2 = n.cross(t1);
   // d t1 / d n = (I − t1 t1ᵀ)/|u| · d u/d n, with u = n × e = −[e]× n.
   const Eigen::Matrix3d dt1_dn =
-      (Eigen::Matrix3d::Identity() - t1 * t1.transpose()) / u_norm * (-Skew(e));
+      (Eigen::Matrix3d::Identity() - t1 * t1.transpose()) / u_norm * (-math::Skew(e));
   // t2 = n × t1 → d t2/d n = −[t1]× + [n]× d t1/d n.
-  const Eigen::Matrix3d dt2_dn = -Skew(t1) + Skew(n) * dt1_dn;
+  const Eigen::Matrix3d dt2_dn = -math::Skew(t1) + math::Skew(n) * dt1_dn;
   const Eigen::Vector3d r = p - settings.center;
   const double inv_rho = 1.0 / settings.torque_scale;
   const double mu = settings.friction;
@@ -45,9 +37,9 @@ void ContactWrenchJets(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
     jet.w.head<3>() = f;
     jet.w.tail<3>() = r.cross(f) * inv_rho;
     jet.dw_dp.topRows<3>().setZero();
-    jet.dw_dp.bottomRows<3>() = -Skew(f) * inv_rho;  // d(r × f)/d r = −[f]×
+    jet.dw_dp.bottomRows<3>() = -math::Skew(f) * inv_rho;  // d(r × f)/d r = −[f]×
     jet.dw_dn.topRows<3>() = df_dn;
-    jet.dw_dn.bottomRows<3>() = Skew(r) * df_dn * inv_rho;
+    jet.dw_dn.bottomRows<3>() = math::Skew(r) * df_dn * inv_rho;
   }
 }
 

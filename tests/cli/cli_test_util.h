@@ -1,5 +1,5 @@
 #pragma once
-// Helpers for the reliability tests of the `trigrasp` binary (tests/cli/*reliability*, issue 9):
+// Helpers for the tests that run the `trigrasp` binary (tests/cli/):
 // a private scratch folder, running the binary with captured output and wall time.
 
 #include <gtest/gtest.h>

@@ -13,8 +13,8 @@
 #include "dataset/grasp_file.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "planning/random_planner.h"
 #include "taxonomy/grasp_type.h"
-#include "taxonomy/random_planner.h"
 
 namespace trigrasp::dataset {
 namespace {
@@ -23,11 +23,11 @@ TEST(GraspRecord, PlannedGraspOnCoupledHand) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
   const kinematics::HandModel hand = kinematics::LoadHand("bh282");
   ASSERT_GT(hand.num_joints(), hand.num_dofs());  // mimic joints exist
-  taxonomy::RandomPlannerOptions options;
-  const taxonomy::PlanResult plan =
-      taxonomy::PlanRandom(object, taxonomy::VirtualPrimitive(object), hand, options);
-  ASSERT_EQ(plan.status, taxonomy::PlanStatus::kSuccess) << plan.message;
-  const taxonomy::PlannedGrasp& g = *plan.grasp;
+  planning::RandomPlannerOptions options;
+  const planning::PlanResult plan =
+      planning::PlanRandom(object, planning::VirtualPrimitive(object), hand, options);
+  ASSERT_EQ(plan.status, planning::PlanStatus::kSuccess) << plan.message;
+  const planning::PlannedGrasp& g = *plan.grasp;
 
   const GraspRecord r = MakeGraspRecord(g, hand);
   EXPECT_EQ(r.type, taxonomy::GraspTypeName(g.type));
@@ -64,7 +64,7 @@ TEST(GraspRecord, PlannedGraspOnCoupledHand) {
   f.object_torque_scale = object.torque_scale();
   f.hand = "bh282";
   f.planner = "random";
-  f.status = std::string(taxonomy::PlanStatusName(plan.status));
+  f.status = std::string(planning::PlanStatusName(plan.status));
   f.message = plan.message;
   f.joint_names = hand.joint_names();
   f.grasps = {r};
@@ -79,7 +79,7 @@ TEST(GraspRecord, PlannedGraspOnCoupledHand) {
 
 TEST(GraspRecord, WrongDofCountIsRefused) {
   const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  taxonomy::PlannedGrasp g;
+  planning::PlannedGrasp g;
   g.q = Eigen::VectorXd::Zero(hand.num_dofs() + 1);
   EXPECT_THROW(MakeGraspRecord(g, hand), std::invalid_argument);
 }

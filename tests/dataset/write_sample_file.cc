@@ -9,17 +9,17 @@
 #include <exception>
 #include <string>
 
-#include "benchmarks/physics/grasp_validation.h"
-#include "benchmarks/physics/physics_object.h"
-#include "cli/common.h"
-#include "cli/physics_json.h"
-#include "cli/plan_json.h"
 #include "dataset/grasp_file.h"
 #include "dataset/grasp_record.h"
 #include "dataset/versions.h"
+#include "json/output.h"
+#include "json/physics_json.h"
+#include "json/plan_json.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
-#include "taxonomy/random_planner.h"
+#include "physics/grasp_validation.h"
+#include "physics/physics_object.h"
+#include "planning/random_planner.h"
 
 int main(int argc, char** argv) {
   using namespace trigrasp;
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const meshes::ObjectModel object = meshes::LoadObject(source);
     const kinematics::HandModel hand = kinematics::LoadHand("bh282");
     const physics::PhysicsObject body = physics::MakePhysicsObject(object);
-    const meshes::Primitive primitive = taxonomy::VirtualPrimitive(object);
+    const meshes::Primitive primitive = planning::VirtualPrimitive(object);
 
     dataset::GraspFile file;
     file.object_source = source;
@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
         {"center", {object.center().x(), object.center().y(), object.center().z()}},
         {"torque_scale", object.torque_scale()}};
     for (taxonomy::GraspType type : taxonomy::AllowedGraspTypes(primitive.shape)) {
-      taxonomy::RandomPlannerOptions options;
+      planning::RandomPlannerOptions options;
       options.grasp_types = {type};
-      const taxonomy::PlanResult plan = taxonomy::PlanRandom(object, primitive, hand, options);
-      if (plan.status != taxonomy::PlanStatus::kSuccess) continue;
-      const taxonomy::PlannedGrasp& g = *plan.grasp;
+      const planning::PlanResult plan = planning::PlanRandom(object, primitive, hand, options);
+      if (plan.status != planning::PlanStatus::kSuccess) continue;
+      const planning::PlannedGrasp& g = *plan.grasp;
       const physics::ValidationResult v =
           physics::ValidateGrasp(hand, body, g.X_OH, hand.JointValues(g.q));
       dataset::GraspRecord r = dataset::MakeGraspRecord(g, hand);
@@ -66,15 +66,15 @@ int main(int argc, char** argv) {
           v.held, v.held ? "" : std::string(physics::PhaseName(v.failed_phase)),
           v.held ? 1.0 : 0.0};
       file.grasps.push_back(r);
-      doc["grasps"].push_back(cli::PlannedGraspToJson(g, hand));
-      doc["physics"].push_back(cli::ValidationResultToJson(v));
+      doc["grasps"].push_back(json::PlannedGraspToJson(g, hand));
+      doc["physics"].push_back(json::ValidationResultToJson(v));
     }
     if (file.grasps.size() < 2) {
       std::fprintf(stderr, "write_sample_file: only %zu grasp types planned\n", file.grasps.size());
       return 1;
     }
     dataset::WriteGraspFile(argv[1], file);
-    cli::WriteOutput(argv[2], cli::Dump(doc));
+    json::WriteFileAtomically(argv[2], json::Dump(doc));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "write_sample_file: %s\n", e.what());
     return 1;

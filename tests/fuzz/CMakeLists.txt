@@ -1,4 +1,4 @@
-# Fuzz targets (issue 9). Each target is one <name>_fuzzer.cc defining LLVMFuzzerTestOneInput.
+# Fuzz targets. Each target is one <name>_fuzzer.cc defining LLVMFuzzerTestOneInput.
 #
 # - With TRIGRASP_BUILD_FUZZERS=ON (clang only; scripts/fuzz configures build-fuzz/ so): one
 #   libFuzzer binary per target, fuzz_<target>, with ASan + UBSan (the top CMakeLists adds
@@ -32,22 +32,16 @@ if(TRIGRASP_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TRIGRASP_BUILD_FUZZERS needs clang++ (libFuzzer); see scripts/fuzz")
 endif()
 
-if(TARGET trigrasp_meshes)
-  foreach(ext obj stl ply)
-    trigrasp_fuzz_target(mesh_${ext} ${TRIGRASP_FUZZ_DIR}/mesh_fuzzer.cc
-      DEPS trigrasp::meshes DEFINITIONS TRIGRASP_FUZZ_EXT="${ext}")
-  endforeach()
-  trigrasp_fuzz_target(primitive_spec ${TRIGRASP_FUZZ_DIR}/primitive_spec_fuzzer.cc
-    DEPS trigrasp::meshes)
-endif()
+foreach(ext obj stl ply)
+  trigrasp_fuzz_target(mesh_${ext} ${TRIGRASP_FUZZ_DIR}/mesh_fuzzer.cc
+    DEPS trigrasp::meshes DEFINITIONS TRIGRASP_FUZZ_EXT="${ext}")
+endforeach()
+trigrasp_fuzz_target(primitive_spec ${TRIGRASP_FUZZ_DIR}/primitive_spec_fuzzer.cc
+  DEPS trigrasp::meshes)
 
-if(TARGET trigrasp_kinematics)
-  trigrasp_fuzz_target(hand ${TRIGRASP_FUZZ_DIR}/hand_fuzzer.cc DEPS trigrasp::kinematics)
-endif()
+trigrasp_fuzz_target(hand ${TRIGRASP_FUZZ_DIR}/hand_fuzzer.cc DEPS trigrasp::kinematics)
 
-# The quality JSON parser is compiled in directly (not trigrasp_json, which links every library).
-if(TARGET trigrasp_quality)
-  trigrasp_fuzz_target(quality_json ${TRIGRASP_FUZZ_DIR}/quality_json_fuzzer.cc
-    EXTRA_SOURCES ${TRIGRASP_SOURCE_ROOT}/cli/quality_json.cc ${TRIGRASP_SOURCE_ROOT}/cli/common.cc
-    DEPS trigrasp::quality nlohmann_json::nlohmann_json)
-endif()
+# The quality JSON parser is compiled in directly (trigrasp_json links every library).
+trigrasp_fuzz_target(quality_json ${TRIGRASP_FUZZ_DIR}/quality_json_fuzzer.cc
+  EXTRA_SOURCES ${TRIGRASP_SOURCE_ROOT}/json/quality_json.cc ${TRIGRASP_SOURCE_ROOT}/json/output.cc
+  DEPS trigrasp::quality nlohmann_json::nlohmann_json)

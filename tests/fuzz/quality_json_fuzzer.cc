@@ -1,8 +1,8 @@
-// libFuzzer target: the `quality` command's JSON (contract §5) — cli::ParseQualityRequestText,
-// then cli::EvaluateQualityRequest on whatever parses.
+// libFuzzer target: the `quality` command's JSON (contract §5) — json::ParseQualityRequestText,
+// then json::EvaluateQualityRequest on whatever parses.
 //
-// Contract checked (cli/quality_json.h, quality/grasp_quality.h): malformed or ill-typed input
-// throws cli::UsageError, out-of-range values std::invalid_argument, nothing else; the output has
+// Contract checked (json/quality_json.h, quality/grasp_quality.h): malformed or ill-typed input
+// and out-of-range values throw std::invalid_argument, nothing else throws; the output has
 // exactly the contract's seven fields, no NaN or infinity (J = +inf is null), J_normalized in
 // [-1, 1], s, d, epsilon, volume >= 0, and force_closure <=> s > d <=> J > 0.
 
@@ -11,16 +11,16 @@
 #include <stdexcept>
 #include <string>
 
-#include "cli/common.h"
-#include "cli/quality_json.h"
+#include "json/output.h"
+#include "json/quality_json.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  trigrasp::cli::QualityRequest request;
+  trigrasp::json::QualityRequest request;
   try {
-    request = trigrasp::cli::ParseQualityRequestText(text);
-  } catch (const trigrasp::cli::UsageError&) {
+    request = trigrasp::json::ParseQualityRequestText(text);
+  } catch (const std::invalid_argument&) {
     return 0;  // exit 2 with a one-line message
   }
   // Bounded cost: the reference measures (epsilon, volume) build a 6-D Qhull hull of every
@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (static_cast<long>(request.contacts.size()) * per_contact > 256) return 0;
   nlohmann::json out;
   try {
-    out = trigrasp::cli::EvaluateQualityRequest(request);
+    out = trigrasp::json::EvaluateQualityRequest(request);
   } catch (const std::invalid_argument&) {
     return 0;  // exit 2 with a one-line message
   }
@@ -61,6 +61,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     TRIGRASP_FUZZ_CHECK(fc == (out["J"].get<double>() > 0));
   }
   // The CLI prints it; serialisation must succeed for any result.
-  TRIGRASP_FUZZ_CHECK(!trigrasp::cli::Dump(out).empty());
+  TRIGRASP_FUZZ_CHECK(!trigrasp::json::Dump(out).empty());
   return 0;
 }

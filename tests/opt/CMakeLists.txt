@@ -1,9 +1,4 @@
 trigrasp_test(opt_margin_nlp_test SOURCES margin_nlp_test.cc DEPS trigrasp::opt)
-# Two threads planning at once on shared models (issue 9; scripts/tsan runs it under TSan).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/best_grasp_concurrency_test.cc AND TARGET trigrasp_taxonomy)
-  trigrasp_test(opt_best_grasp_concurrency_test SOURCES best_grasp_concurrency_test.cc
-    DEPS trigrasp::opt)
-endif()
-if(TARGET trigrasp_taxonomy)
-  trigrasp_test(opt_synthesis_test SOURCES synthesis_test.cc DEPS trigrasp::opt)
-endif()
+# The hand-level NLP at configurations the IK realisation gives (planning::RealizeGrasp).
+trigrasp_test(opt_hand_margin_problem_test SOURCES hand_margin_problem_test.cc
+  DEPS trigrasp::opt trigrasp::planning)

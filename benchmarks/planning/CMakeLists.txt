@@ -1,0 +1,14 @@
+# Benchmarks of planning/: the IK realisation and a random-planner query (planning_benchmark), the
+# optimiser against the random planner per object (optimizer_benchmark), and the planner
+# benchmark (both planners on every bundled object, every accepted grasp replayed in MuJoCo).
+trigrasp_benchmark(planning_benchmark SOURCES planning_benchmark.cc
+  DEPS trigrasp::planning benchmark::benchmark_main)
+trigrasp_benchmark(optimizer_benchmark SOURCES optimizer_benchmark.cc DEPS trigrasp::planning)
+if(TRIGRASP_WITH_MUJOCO)
+  add_executable(planner_benchmark planner_benchmark.cc)
+  target_include_directories(planner_benchmark PRIVATE ${TRIGRASP_SOURCE_ROOT})
+  target_link_libraries(planner_benchmark PRIVATE trigrasp::planning trigrasp::physics
+                        CLI11::CLI11)
+  target_compile_definitions(planner_benchmark PRIVATE
+    TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+endif()

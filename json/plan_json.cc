@@ -1,0 +1,78 @@
+#include "json/plan_json.h"
+
+#include <Eigen/Geometry>
+
+#include "json/meshes_json.h"
+#include "json/output.h"
+#include "json/quality_json.h"
+#include "taxonomy/grasp_type.h"
+
+namespace trigrasp::json {
+namespace {
+
+nlohmann::json Vec(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({JsonNumber(v.x()), JsonNumber(v.y()), JsonNumber(v.z())});
+}
+
+}  // namespace
+
+nlohmann::json PoseToJson(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  return {{"position", Vec(X.translation())},
+          {"quaternion", nlohmann::json::array({q.w(), q.x(), q.y(), q.z()})}};
+}
+
+nlohmann::json PlanPrimitiveToJson(const meshes::Primitive& primitive, double fit_score) {
+  nlohmann::json j = PrimitiveToJson(primitive);
+  j["fit_score"] = JsonNumber(fit_score);
+  return j;
+}
+
+nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
+                                  const kinematics::HandModel& hand) {
+  nlohmann::json preform = nlohmann::json::object();
+  for (const auto& [name, value] : grasp.preform) preform[name] = JsonNumber(value);
+  nlohmann::json joints = nlohmann::json::object();
+  const Eigen::VectorXd values = hand.JointValues(grasp.q);
+  for (int j = 0; j < hand.num_joints(); ++j) joints[hand.joint_names()[j]] = values[j];
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const planning::GraspContact& c : grasp.contacts) {
+    contacts.push_back({{"finger", c.finger},
+                        {"link", c.link},
+                        {"point", Vec(c.p_OC)},
+                        {"normal", Vec(c.nhat_OC)}});
+  }
+  return {{"type", std::string(taxonomy::GraspTypeName(grasp.type))},
+          {"preform", preform},
+          {"wrist_pose", PoseToJson(grasp.X_OH)},
+          {"joints", joints},
+          {"contacts", contacts},
+          {"quality", QualityToJson(grasp.quality)},
+          {"max_penetration_m", JsonNumber(grasp.max_penetration_m)},
+          {"max_reach_error_m", JsonNumber(grasp.max_reach_error_m)}};
+}
+
+nlohmann::json PlanResultToJson(const planning::PlanResult& result,
+                                const meshes::ObjectModel& object,
+                                const kinematics::HandModel& hand, const PlanJsonContext& context) {
+  nlohmann::json j;
+  j["status"] = std::string(planning::PlanStatusName(result.status));
+  j["message"] = result.message;
+  j["object"] = {{"source", object.source()},
+                 {"center", Vec(object.center())},
+                 {"torque_scale", JsonNumber(object.torque_scale())},
+                 {"primitive", PlanPrimitiveToJson(context.primitive, context.fit_score)}};
+  j["hand"] = context.hand_name.empty() ? hand.name() : context.hand_name;
+  j["planner"] = context.planner;
+  j["settings"] = context.settings.is_null() ? nlohmann::json::object() : context.settings;
+  j["grasp"] = result.grasp ? PlannedGraspToJson(*result.grasp, hand) : nlohmann::json(nullptr);
+  j["stats"] = {{"time_ms", JsonNumber(result.stats.time_ms)},
+                {"quality_evaluations", result.stats.quality_evaluations},
+                {"solver_iterations", result.stats.solver_iterations},
+                {"seeds_tried", result.stats.seeds_tried}};
+  return j;
+}
+
+}  // namespace trigrasp::json

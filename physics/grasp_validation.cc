@@ -1,0 +1,221 @@
+#include "physics/grasp_validation.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "physics/internal/mjcf_names.h"
+#include "physics/internal/mujoco_messages.h"
+
+namespace trigrasp::physics {
+namespace {
+
+// Joint values may exceed their limits by this much (round-off of planners and JSON).
+constexpr double kLimitTolerance = 1e-6;
+// Name of the in-memory model file.
+constexpr char kModelFile[] = "trigrasp_validation.xml";
+
+// Deleters for MuJoCo's C objects.
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+ModelPtr CompileMjcf(const std::string& xml) {
+  // mjVFS is ~2 MB: heap. MuJoCo 2.2.2 has no mj_loadXMLString; the XML goes into a VFS file.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const int size = static_cast<int>(xml.size());
+  if (mj_makeEmptyFileVFS(vfs.get(), kModelFile, size) != 0) {
+    throw std::runtime_error("MuJoCo: cannot create the in-memory model file");
+  }
+  const int index = mj_findFileVFS(vfs.get(), kModelFile);
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  std::array<char, 1024> error{};
+  mjModel* m = mj_loadXML(kModelFile, vfs.get(), error.data(), static_cast<int>(error.size()));
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) {
+    throw std::runtime_error(std::string("MuJoCo could not compile the validation model: ") +
+                             error.data());
+  }
+  return ModelPtr(m);
+}
+
+double RotationAngle(const mjtNum* q_now, const Eigen::Quaterniond& q_ref) {
+  const Eigen::Quaterniond q(q_now[0], q_now[1], q_now[2], q_now[3]);
+  return q_ref.normalized().angularDistance(q.normalized());
+}
+
+// Hand-object contacts in d and the deepest penetration among them.
+void HandObjectContacts(const mjModel* m, const mjData* d, int object_body, int* count,
+                        double* deepest) {
+  *count = 0;
+  *deepest = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool a = m->geom_bodyid[c.geom1] == object_body;
+    const bool b = m->geom_bodyid[c.geom2] == object_body;
+    if (a == b) continue;
+    ++*count;
+    *deepest = std::max(*deepest, -static_cast<double>(c.dist));
+  }
+}
+
+}  // namespace
+
+bool MujocoAvailable() { return true; }
+
+ValidationResult ValidateGrasp(const kinematics::HandModel& hand, const PhysicsObject& object,
+                               const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joint_values,
+                               const ValidationOptions& options) {
+  if (joint_values.size() != hand.num_joints()) {
+    throw std::invalid_argument("joint_values has " + std::to_string(joint_values.size()) +
+                                " entries, hand '" + hand.name() + "' has " +
+                                std::to_string(hand.num_joints()) + " movable joints");
+  }
+  for (int j = 0; j < hand.num_joints(); ++j) {
+    const double v = joint_values(j);
+    if (!std::isfinite(v) || v < hand.joint_lower()(j) - kLimitTolerance ||
+        v > hand.joint_upper()(j) + kLimitTolerance) {
+      std::ostringstream msg;
+      msg << "joint " << hand.joint_names()[j] << " = " << v << " is outside its limits ["
+          << hand.joint_lower()(j) << ", " << hand.joint_upper()(j) << "]";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  const std::string xml = BuildMjcf(hand, object, X_OH, options);
+
+  internal::MujocoMessageScope messages;
+  ModelPtr model = CompileMjcf(xml);
+  mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  if (d == nullptr) throw std::runtime_error("MuJoCo could not allocate mjData");
+
+  const int object_body = mj_name2id(m, mjOBJ_BODY, internal::kObjectBody);
+  // Hand joints to the plan (mimic ones included); object at rest at the identity pose.
+  for (int j = 0; j < hand.num_joints(); ++j) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, hand.joint_names()[j].c_str());
+    const double v = std::clamp(joint_values(j), hand.joint_lower()(j), hand.joint_upper()(j));
+    d->qpos[m->jnt_qposadr[id]] = v;
+  }
+  // Actuator targets: plan, and plan + squeeze for flexion dofs (every finger dof but spread).
+  std::vector<double> target_plan(hand.num_dofs()), target_squeeze(hand.num_dofs());
+  std::vector<char> is_spread(hand.num_dofs(), 0);
+  for (const kinematics::Finger& f : hand.fingers()) {
+    if (f.spread_dof >= 0) is_spread[f.spread_dof] = 1;
+  }
+  std::vector<char> is_finger(hand.num_dofs(), 0);
+  for (const kinematics::Finger& f : hand.fingers()) {
+    for (int dof : f.dofs) is_finger[dof] = 1;
+  }
+  for (int dd = 0; dd < hand.num_dofs(); ++dd) {
+    const int j = hand.JointIndex(hand.dof_names()[dd]);
+    const double plan = std::clamp(joint_values(j), hand.joint_lower()(j), hand.joint_upper()(j));
+    target_plan[dd] = plan;
+    const double extra = (is_finger[dd] && !is_spread[dd]) ? options.squeeze : 0.0;
+    target_squeeze[dd] = std::min(plan + extra, hand.joint_upper()(j));
+    d->ctrl[dd] = plan;
+  }
+
+  ValidationResult result;
+  mj_forward(m, d);
+  HandObjectContacts(m, d, object_body, &result.initial_contacts, &result.initial_penetration_m);
+  if (result.initial_penetration_m > options.max_initial_penetration) {
+    result.held = false;
+    result.failed_phase = Phase::kInitialPenetration;
+    result.warnings = messages.TakeWarnings();
+    return result;
+  }
+
+  auto com = [&]() {
+    return Eigen::Vector3d(d->xipos[3 * object_body], d->xipos[3 * object_body + 1],
+                           d->xipos[3 * object_body + 2]);
+  };
+  auto quat = [&]() {
+    const mjtNum* q = d->xquat + 4 * object_body;
+    return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  };
+
+  // Runs `duration` seconds; `control(t)` sets d->ctrl / xfrc before each step. Returns false
+  // when the object leaves the tolerance (the stage fails) or MuJoCo warns.
+  auto run_stage = [&](Phase phase, double duration, const Eigen::Vector3d& ref_p,
+                       const Eigen::Quaterniond& ref_q, const auto& control) {
+    PhaseResult pr;
+    pr.phase = phase;
+    const int steps = static_cast<int>(std::ceil(duration / options.timestep - 1e-9));
+    bool ok = true;
+    for (int k = 0; k < steps && ok; ++k) {
+      control(k * options.timestep);
+      mj_step(m, d);
+      const double disp = (com() - ref_p).norm();
+      const double rot = RotationAngle(d->xquat + 4 * object_body, ref_q);
+      pr.max_displacement_m = std::max(pr.max_displacement_m, disp);
+      pr.max_rotation_rad = std::max(pr.max_rotation_rad, rot);
+      if (!std::isfinite(disp) || !std::isfinite(rot) || disp >= options.max_displacement ||
+          rot >= options.max_rotation || !messages.warnings().empty()) {
+        ok = false;
+      }
+    }
+    pr.final_displacement_m = (com() - ref_p).norm();
+    double unused = 0;
+    HandObjectContacts(m, d, object_body, &pr.final_contacts, &unused);
+    pr.held = ok;
+    result.phases.push_back(pr);
+    return ok;
+  };
+
+  // Squeeze + settle: reference is the planned (initial) pose.
+  const Eigen::Vector3d p0 = com();
+  const Eigen::Quaterniond q0 = quat();
+  const double ramp = options.close_time;
+  const bool settled =
+      run_stage(Phase::kSettle, options.close_time + options.settle_time, p0, q0, [&](double t) {
+        const double a = ramp > 0 ? std::min(1.0, t / ramp) : 1.0;
+        for (int dd = 0; dd < hand.num_dofs(); ++dd) {
+          d->ctrl[dd] = (1 - a) * target_plan[dd] + a * target_squeeze[dd];
+        }
+      });
+  if (!settled) {
+    result.failed_phase = Phase::kSettle;
+  } else {
+    const Eigen::Vector3d p_ref = com();
+    const Eigen::Quaterniond q_ref = quat();
+    const double force = options.object_mass * options.push_acceleration;
+    const std::array<Eigen::Vector3d, 6> directions = {
+        Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+        -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
+    result.held = true;
+    for (int k = 0; k < 6; ++k) {
+      const Phase phase = static_cast<Phase>(static_cast<int>(Phase::kPushPosX) + k);
+      const Eigen::Vector3d f = force * directions[k];
+      const bool ok = run_stage(phase, options.push_time, p_ref, q_ref, [&](double) {
+        mjtNum* xfrc = d->xfrc_applied + 6 * object_body;
+        for (int c = 0; c < 3; ++c) {
+          xfrc[c] = f(c);
+          xfrc[3 + c] = 0;
+        }
+      });
+      if (!ok) {
+        result.held = false;
+        result.failed_phase = phase;
+        break;
+      }
+    }
+  }
+  result.simulated_time_s = d->time;
+  result.warnings = messages.TakeWarnings();
+  return result;
+}
+
+}  // namespace trigrasp::physics

@@ -1,0 +1,19 @@
+// trigrasp::physics built without MuJoCo (configure did not find libmujoco-dev): the model
+// builder and options work, the replay itself reports that it is missing.
+
+#include <stdexcept>
+
+#include "physics/grasp_validation.h"
+
+namespace trigrasp::physics {
+
+bool MujocoAvailable() { return false; }
+
+ValidationResult ValidateGrasp(const kinematics::HandModel&, const PhysicsObject&,
+                               const Eigen::Isometry3d&, const Eigen::VectorXd&,
+                               const ValidationOptions&) {
+  throw std::runtime_error(
+      "trigrasp was built without MuJoCo (install libmujoco-dev and reconfigure)");
+}
+
+}  // namespace trigrasp::physics

@@ -1,0 +1,178 @@
+#include "planning/acceptance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_collision.h"
+
+namespace trigrasp::planning {
+namespace {
+
+std::string Mm(double metres) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3f mm", metres * 1e3);
+  return buf;
+}
+
+}  // namespace
+
+bool AcceptanceOptions::IsValid(std::string* error) const {
+  auto check = [&](double v, const char* name) {
+    if (!(v >= 0 && std::isfinite(v))) {
+      if (error) *error = std::string(name) + " must be finite and >= 0";
+      return false;
+    }
+    return true;
+  };
+  if (!check(max_reach_error_m, "max_reach_error_m") ||
+      !check(max_surface_distance_m, "max_surface_distance_m") ||
+      !check(max_penetration_m, "max_penetration_m") ||
+      !check(max_table_penetration_m, "max_table_penetration_m") ||
+      !check(joint_limit_tolerance, "joint_limit_tolerance")) {
+    return false;
+  }
+  if (!std::isfinite(z_table)) {
+    if (error) *error = "z_table must be finite";
+    return false;
+  }
+  return true;
+}
+
+Eigen::Vector3d LinkTouchPoint(const kinematics::HandModel& hand, const kinematics::HandData& data,
+                               const Eigen::Isometry3d& X_OH, kinematics::PadId pad,
+                               const Eigen::Vector3d& p_O, const Eigen::Vector3d& n_O) {
+  const kinematics::Pad& pd = hand.pad(pad);
+  const Eigen::Isometry3d X_OL = X_OH * data.X_HL[pd.link];
+  const Eigen::Vector3d pad_O = X_OL * pd.p_LP;
+  const Eigen::Matrix3Xd& v = hand.link(pd.link).hull.vertices;
+  double deepest = n_O.dot(pad_O);
+  for (int i = 0; i < v.cols(); ++i) deepest = std::max(deepest, n_O.dot(X_OL * v.col(i)));
+  Eigen::Vector3d best = pad_O;
+  double best_d = n_O.dot(pad_O) >= deepest - kTouchBand ? (pad_O - p_O).norm()
+                                                         : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < v.cols(); ++i) {
+    const Eigen::Vector3d x = X_OL * v.col(i);
+    if (n_O.dot(x) < deepest - kTouchBand) continue;
+    const double d = (x - p_O).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = x;
+    }
+  }
+  return best;
+}
+
+bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOptions& options,
+                           std::string* why) {
+  const double extent = object.bounds().sizes().maxCoeff();
+  const double floor =
+      kMinObjectSizeInTolerances * std::max(options.max_reach_error_m, options.max_penetration_m);
+  if (extent >= floor) return false;
+  if (why != nullptr) {
+    std::ostringstream s;
+    s << "the object is " << extent * 1e3 << " mm across, below " << kMinObjectSizeInTolerances
+      << " x the acceptance tolerance (" << floor * 1e3
+      << " mm): fingertips anywhere on it would pass the checks";
+    *why = s.str();
+  }
+  return true;
+}
+
+AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
+                                 const kinematics::HandModel& hand, const PlannedGrasp& grasp,
+                                 const AcceptanceOptions& options, kinematics::HandData* scratch) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("acceptance options: " + error);
+  if (grasp.q.size() != hand.num_dofs()) {
+    throw std::invalid_argument("grasp q: size " + std::to_string(grasp.q.size()) + ", hand has " +
+                                std::to_string(hand.num_dofs()) + " dofs");
+  }
+  AcceptanceReport r;
+  r.force_closure = grasp.quality.force_closure && grasp.quality.J > 0;
+
+  kinematics::ForwardKinematics(hand, grasp.q, scratch, kinematics::FkLevel::kPoses);
+  // Reach: where each contact's pad link touches it, against the contact point.
+  r.max_reach_error_m = 0;
+  r.max_surface_distance_m = 0;
+  for (const GraspContact& c : grasp.contacts) {
+    const Eigen::Vector3d p_O =
+        LinkTouchPoint(hand, *scratch, grasp.X_OH, c.pad, c.p_OC, c.nhat_OC);
+    r.max_reach_error_m = std::max(r.max_reach_error_m, (p_O - c.p_OC).norm());
+    r.max_surface_distance_m =
+        std::max(r.max_surface_distance_m, std::abs(object.SignedDistance(c.p_OC).distance));
+  }
+  r.reach_ok = r.max_reach_error_m <= options.max_reach_error_m;
+  r.surface_ok = r.max_surface_distance_m <= options.max_surface_distance_m;
+
+  std::vector<kinematics::LinkDistance> distances;
+  distances.reserve(hand.num_links());
+  kinematics::HandObjectOptions hoo;
+  // Only penetration matters here: links and sample groups whose Lipschitz lower bound is
+  // positive cannot penetrate, so a zero cutoff skips them and the result stays exact; with
+  // -max_penetration_m only what can exceed the limit is sampled.
+  hoo.cutoff_m = options.exact_penetration ? 0.0 : -options.max_penetration_m;
+  kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);
+  double min_distance = std::numeric_limits<double>::infinity();
+  for (const kinematics::LinkDistance& d : distances)
+    min_distance = std::min(min_distance, d.distance);
+  r.max_penetration_m = std::isfinite(min_distance) ? std::max(0.0, -min_distance) : 0.0;
+  r.penetration_ok = r.max_penetration_m <= options.max_penetration_m;
+
+  r.table_ok = true;
+  r.min_table_clearance_m = std::numeric_limits<double>::infinity();
+  if (options.table) {
+    kinematics::HandTableDistances(hand, *scratch, grasp.X_OH, options.z_table, &distances);
+    for (const kinematics::LinkDistance& d : distances) {
+      r.min_table_clearance_m = std::min(r.min_table_clearance_m, d.distance);
+    }
+    r.table_ok = r.min_table_clearance_m >= -options.max_table_penetration_m;
+  }
+  r.limits_ok = hand.WithinLimits(grasp.q, options.joint_limit_tolerance);
+
+  r.accepted = r.force_closure && r.reach_ok && r.surface_ok && r.penetration_ok && r.table_ok &&
+               r.limits_ok;
+  if (!r.force_closure) {
+    r.reason = "not force closure";
+  } else if (!r.limits_ok) {
+    r.reason = "joints outside their limits";
+  } else if (!r.reach_ok) {
+    r.reason = "a pad is " + Mm(r.max_reach_error_m) + " from its contact (limit " +
+               Mm(options.max_reach_error_m) + ")";
+  } else if (!r.surface_ok) {
+    r.reason = "a contact is " + Mm(r.max_surface_distance_m) + " from the surface (limit " +
+               Mm(options.max_surface_distance_m) + ")";
+  } else if (!r.penetration_ok) {
+    r.reason = "a link penetrates the object by " + Mm(r.max_penetration_m) + " (limit " +
+               Mm(options.max_penetration_m) + ")";
+  } else if (!r.table_ok) {
+    r.reason = "a link is " + Mm(-r.min_table_clearance_m) + " below the table";
+  }
+  return r;
+}
+
+void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp) {
+  grasp->max_reach_error_m = report.max_reach_error_m;
+  grasp->max_penetration_m = report.max_penetration_m;
+}
+
+std::vector<quality::Contact> QualityContacts(const PlannedGrasp& grasp) {
+  std::vector<quality::Contact> out;
+  out.reserve(grasp.contacts.size());
+  for (const GraspContact& c : grasp.contacts) out.push_back({c.p_OC, c.nhat_OC});
+  return out;
+}
+
+quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+                                      const quality::QualityOptions& options) {
+  quality::WrenchFrame frame;
+  frame.center = object.center();
+  frame.torque_scale = object.torque_scale();
+  return quality::EvaluateGraspQuality(QualityContacts(grasp), options, frame);
+}
+
+}  // namespace trigrasp::planning

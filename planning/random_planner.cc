@@ -1,0 +1,224 @@
+#include "planning/random_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
+#include <stdexcept>
+
+#include "kinematics/hand_data.h"
+#include "planning/realize.h"
+#include "quality/ray_shooting.h"
+
+namespace trigrasp::planning {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ElapsedMs(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+bool RandomPlannerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (trials_per_type < 1) return fail("trials_per_type must be >= 1");
+  if (max_rounds < 1) return fail("max_rounds must be >= 1");
+  if (!(perturbation > 0 && perturbation <= 1)) return fail("perturbation must be in (0, 1]");
+  if (!std::isfinite(j_threshold) || j_threshold < 0) {
+    return fail("j_threshold must be finite and >= 0");
+  }
+  if (!(time_limit_ms >= 0 && std::isfinite(time_limit_ms))) {
+    return fail("time_limit_ms must be finite and >= 0");
+  }
+  if (max_evaluations < 0) return fail("max_evaluations must be >= 0");
+  std::string sub;
+  if (!quality.IsValid(&sub)) return fail("quality." + sub);
+  if (!acceptance.IsValid(&sub)) return fail("acceptance." + sub);
+  if (!ik.IsValid(&sub)) return fail("ik." + sub);
+  if (!preform.IsValid(&sub)) return fail("preform." + sub);
+  return true;
+}
+
+PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive& virtual_primitive,
+                      const kinematics::HandModel& hand, const RandomPlannerOptions& options) {
+  const Clock::time_point start = Clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("random planner options: " + error);
+
+  // Step 1 happened outside (the virtual primitive); the taxonomy gives the types (Table 2).
+  const std::vector<taxonomy::GraspType> types =
+      options.grasp_types.empty() ? taxonomy::AllowedGraspTypes(virtual_primitive.shape)
+                                  : options.grasp_types;
+  const taxonomy::HandLayout layout = taxonomy::ComputeHandLayout(hand);
+  std::vector<std::vector<taxonomy::Preform>> preforms;
+  for (taxonomy::GraspType type : types) {
+    preforms.push_back(taxonomy::MakePreforms(virtual_primitive, {type}, layout, options.preform));
+  }
+
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  kinematics::HandData data(hand);
+  quality::RayShootingWorkspace workspace(taxonomy::kMaxPreformContacts,
+                                          std::max(options.quality.cone_edges, 3));
+  quality::WrenchFrame frame;
+  frame.center = object.center();
+  frame.torque_scale = object.torque_scale();
+  RealizeOptions realize;
+  realize.ik = options.ik;
+  AcceptanceOptions search_acceptance = options.acceptance;
+  search_acceptance.exact_penetration = false;  // exact measures of the final grasp only
+
+  PlanResult result;
+  if (std::string why; TooSmallForAcceptance(object, options.acceptance, &why)) {
+    result.status = PlanStatus::kUnreachable;
+    result.message = why;
+    result.stats.time_ms = ElapsedMs(start);
+    return result;
+  }
+  bool time_out = false;
+  bool any_force_closure = false;
+  bool any_contacts = false;
+  std::string last_rejection;
+  std::optional<PlannedGrasp> fallback;  // best accepted grasp with J below the threshold
+  std::optional<PlannedGrasp> found;
+  double best_accepted_jn = -std::numeric_limits<double>::infinity();
+
+  auto budget_left = [&]() {
+    if (options.time_limit_ms > 0 && ElapsedMs(start) >= options.time_limit_ms) {
+      time_out = true;
+      return false;
+    }
+    return options.max_evaluations == 0 ||
+           result.stats.quality_evaluations < options.max_evaluations;
+  };
+
+  taxonomy::PreformContacts contacts;
+  std::array<quality::Contact, taxonomy::kMaxPreformContacts> qc;
+  for (int round = 0; round < options.max_rounds && !found && budget_left(); ++round) {
+    for (std::size_t ti = 0; ti < types.size() && !found && budget_left(); ++ti) {
+      // Step 2: a random variant and a random theta within the bounds.
+      const std::vector<taxonomy::Preform>& variants = preforms[ti];
+      const taxonomy::Preform& preform = variants[std::min<std::size_t>(
+          variants.size() - 1, static_cast<std::size_t>(unit(rng) * variants.size()))];
+      const taxonomy::PreformVector lo = preform.lower(), hi = preform.upper();
+      taxonomy::PreformVector theta(preform.num_params());
+      for (int k = 0; k < theta.size(); ++k) theta[k] = lo[k] + unit(rng) * (hi[k] - lo[k]);
+      ++result.stats.seeds_tried;
+      taxonomy::PreformVector best_theta = theta;
+      double best_score = -std::numeric_limits<double>::infinity();
+
+      for (int trial = 0; trial < options.trials_per_type && budget_left(); ++trial) {
+        if (trial > 0) {
+          // Step 5: perturb the best theta of this chain slightly.
+          for (int k = 0; k < theta.size(); ++k) {
+            theta[k] = best_theta[k] + options.perturbation * (hi[k] - lo[k]) * gauss(rng);
+          }
+          theta = preform.Clamp(theta);
+        }
+        // Step 3: finger-prints -> contacts on the real mesh.
+        double score;
+        if (preform.ComputeContacts(object, theta, &contacts) != taxonomy::PreformStatus::kOk) {
+          score = -4.0;
+          last_rejection =
+              std::string("ray ") + std::string(taxonomy::PreformStatusName(contacts.status));
+        } else {
+          any_contacts = true;
+          // Step 4: force closure and J by ray shooting.
+          for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
+          const quality::RayShootingResult rs =
+              quality::RayShoot(qc.data(), contacts.count, options.quality, frame, &workspace);
+          ++result.stats.quality_evaluations;
+          if (!rs.force_closure) {
+            score = rs.J_normalized - 2.0;
+            last_rejection = "contacts not force closure";
+          } else {
+            any_force_closure = true;
+            kinematics::IkResult ik;
+            PlannedGrasp g = RealizeGrasp(hand, preform, theta, contacts, realize, &data, &ik);
+            result.stats.solver_iterations += ik.iterations;
+            g.quality.force_closure = rs.force_closure;
+            g.quality.J = rs.J;
+            g.quality.J_normalized = rs.J_normalized;
+            g.quality.s = rs.s;
+            g.quality.d = rs.d;
+            const AcceptanceReport report =
+                CheckAcceptance(object, hand, g, search_acceptance, &data);
+            StoreAcceptanceMeasures(report, &g);
+            if (report.accepted) {
+              score = rs.J_normalized;
+              if (options.on_improvement && (!fallback || rs.J_normalized > best_accepted_jn)) {
+                options.on_improvement(
+                    PlanProgress{ElapsedMs(start), result.stats.quality_evaluations, rs.J});
+              }
+              best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
+              if (rs.J >= options.j_threshold) {
+                found = std::move(g);
+                break;
+              }
+              if (!fallback || rs.J_normalized > fallback->quality.J_normalized) {
+                fallback = std::move(g);
+              }
+              last_rejection = "J below the threshold";
+            } else {
+              score = rs.J_normalized - 1.0;
+              last_rejection = report.reason;
+            }
+          }
+        }
+        if (score > best_score) {
+          best_score = score;
+          best_theta = theta;
+        }
+      }
+    }
+  }
+
+  if (!found && fallback) found = std::move(fallback);
+  if (found) {
+    // The reported quality: the full evaluation (with epsilon, volume) of the final contacts.
+    found->quality = ReportedQuality(object, *found, options.quality);
+    // The loop's check bounds penetrations within the limit only; report the exact measures.
+    AcceptanceOptions exact = search_acceptance;
+    exact.exact_penetration = true;
+    StoreAcceptanceMeasures(CheckAcceptance(object, hand, *found, exact, &data), &*found);
+    result.status = PlanStatus::kSuccess;
+    result.message = std::string(taxonomy::GraspTypeName(found->type)) + " grasp accepted" +
+                     Format(" (J = %.4g) after %.0f quality evaluations", found->quality.J,
+                            static_cast<double>(result.stats.quality_evaluations));
+    result.grasp = std::move(found);
+  } else if (time_out) {
+    result.status = PlanStatus::kTimeLimit;
+    result.message =
+        Format("time limit of %.0f ms reached before a grasp was accepted", options.time_limit_ms);
+  } else if (any_force_closure) {
+    result.status = PlanStatus::kUnreachable;
+    result.message =
+        "force-closure contacts were found but the hand could not realise them (last: " +
+        last_rejection + ")";
+  } else {
+    result.status = PlanStatus::kNoForceClosure;
+    result.message = any_contacts
+                         ? "no force-closure contact set was found"
+                         : "no preform gave contacts on the object (last: " + last_rejection + ")";
+  }
+  result.stats.time_ms = ElapsedMs(start);
+  return result;
+}
+
+}  // namespace trigrasp::planning

@@ -1,0 +1,71 @@
+// Thread safety of the optimising planner: one immutable ObjectModel and HandModel shared by two
+// threads that plan at the same time must give each thread exactly the answer of a
+// single-threaded run with the same seed (the evaluation budget ends the search, the time limit
+// is far away, so BestGrasp is deterministic per seed; Ipopt solves are serialised inside the
+// backend, which must not change any answer). Run under ThreadSanitizer by scripts/tsan (CTest
+// tests named *Concurrency*); in the normal build it checks the results only.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "planning/optimizer.h"
+
+namespace trigrasp::planning {
+namespace {
+
+SynthesisOptions Options(std::uint64_t seed) {
+  SynthesisOptions o;
+  o.seed = seed;
+  o.time_limit_ms = 600000;  // never binds: the evaluation budget ends the search
+  o.max_evaluations = 400;   // small: TSan slows everything ~10x
+  o.nlopt_seeds = 2;
+  o.nlopt_evaluations_per_seed = 20;
+  o.hand_stage_seeds = 1;
+  o.ipopt_max_iterations = 10;
+  return o;
+}
+
+// Bitwise equality: the same computation on the same inputs, only on another thread.
+void ExpectSame(const SynthesisResult& a, const SynthesisResult& b) {
+  EXPECT_EQ(a.plan.status, b.plan.status);
+  EXPECT_EQ(a.plan.message, b.plan.message);
+  EXPECT_EQ(a.summary.quality_evaluations, b.summary.quality_evaluations);
+  EXPECT_EQ(a.summary.ipopt_iterations, b.summary.ipopt_iterations);
+  EXPECT_EQ(a.summary.nlopt_evaluations, b.summary.nlopt_evaluations);
+  ASSERT_EQ(a.seeds.size(), b.seeds.size());
+  for (size_t i = 0; i < a.seeds.size(); ++i) {
+    EXPECT_EQ(a.seeds[i].screened_J_normalized, b.seeds[i].screened_J_normalized);
+    EXPECT_EQ(a.seeds[i].nlopt_J_normalized, b.seeds[i].nlopt_J_normalized);
+    EXPECT_EQ(a.seeds[i].final_J, b.seeds[i].final_J);
+  }
+  ASSERT_EQ(a.plan.grasp.has_value(), b.plan.grasp.has_value());
+  if (!a.plan.grasp) return;
+  EXPECT_EQ(a.plan.grasp->type, b.plan.grasp->type);
+  EXPECT_EQ(a.plan.grasp->preform, b.plan.grasp->preform);
+  EXPECT_TRUE(a.plan.grasp->X_OH.matrix() == b.plan.grasp->X_OH.matrix());
+  EXPECT_TRUE(a.plan.grasp->q == b.plan.grasp->q);
+  EXPECT_EQ(a.plan.grasp->quality.J_normalized, b.plan.grasp->quality.J_normalized);
+}
+
+TEST(BestGraspConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswers) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  const SynthesisResult ref1 = BestGrasp(object, hand, Options(1));
+  const SynthesisResult ref2 = BestGrasp(object, hand, Options(2));
+  SynthesisResult got1, got2;
+  std::thread t1([&] { got1 = BestGrasp(object, hand, Options(1)); });
+  std::thread t2([&] { got2 = BestGrasp(object, hand, Options(2)); });
+  t1.join();
+  t2.join();
+  ExpectSame(ref1, got1);
+  ExpectSame(ref2, got2);
+  // The runs did work (a search that evaluates nothing would trivially agree).
+  EXPECT_GT(ref1.summary.quality_evaluations, 0);
+  EXPECT_GT(ref1.summary.seeds_total, 0);
+}
+
+}  // namespace
+}  // namespace trigrasp::planning

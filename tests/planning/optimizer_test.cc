@@ -1,0 +1,361 @@
+// Tests of the optimising planner. Every accepted grasp is
+// re-checked through code paths independent of the planner: forward kinematics of the returned
+// joints, the object's signed distance on every hull sample of every link, and the quality
+// library on the returned contacts.
+
+#include "planning/optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "opt/internal/hand_margin_problem.h"
+#include "opt/margin_nlp.h"
+#include "planning/acceptance.h"
+#include "planning/random_planner.h"
+#include "planning/realize.h"
+#include "quality/grasp_quality.h"
+#include "taxonomy/preform.h"
+
+namespace trigrasp::planning {
+namespace {
+
+const kinematics::HandModel& Barrett8() {
+  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  return hand;
+}
+
+// Primitives sized like the paper's objects (a few centimetres, within the hand's span).
+const std::vector<std::string>& PrimitiveSpecs() {
+  // The 4 cm sphere is the benchmark's: its contact-only optimum is out of the fingers' reach,
+  // so it needs the hand-aware θ search (before that search it was never accepted).
+  static const std::vector<std::string> specs = {"sphere:0.04", "box:0.05,0.05,0.12",
+                                                 "cylinder:0.035,0.14", "cone:0.045,0.02,0.14"};
+  return specs;
+}
+
+// The acceptance limits, recomputed without the planner's checker.
+void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
+                                 const kinematics::HandModel& hand, const planning::PlannedGrasp& g,
+                                 const SynthesisOptions& o) {
+  ASSERT_EQ(g.q.size(), hand.num_dofs());
+  // Joint limits (exactly: the planner clamps to them).
+  for (int i = 0; i < hand.num_dofs(); ++i) {
+    EXPECT_GE(g.q[i], hand.q_lower()[i]);
+    EXPECT_LE(g.q[i], hand.q_upper()[i]);
+  }
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, g.q, &data, kinematics::FkLevel::kPoses);
+  std::vector<quality::Contact> contacts;
+  for (const planning::GraspContact& c : g.contacts) {
+    // Reach (with the project's reading that a pad's link touches the contact where
+    // its hull meets it — planning::LinkTouchPoint): the contact lies on the boundary of the
+    // link's convex hull to 1 mm. Independently: the largest signed facet-plane distance of the
+    // contact (link frame) is the polytope's signed distance wherever the nearest feature is a
+    // face, and a lower bound near edges, so |value| <= 1 mm is the check.
+    const int link = hand.pad(c.pad).link;
+    const Eigen::Vector3d p_L = (g.X_OH * data.X_HL[link]).inverse() * c.p_OC;
+    const Eigen::Matrix4Xd& planes = hand.link(link).hull.planes;
+    double plane_distance = -std::numeric_limits<double>::infinity();
+    for (int f = 0; f < planes.cols(); ++f) {
+      plane_distance = std::max(plane_distance, planes.col(f).head<3>().dot(p_L) + planes(3, f));
+    }
+    EXPECT_LE(std::abs(plane_distance), 1e-3) << c.finger;
+    EXPECT_LE(std::abs(object.SignedDistance(c.p_OC).distance), 5e-4) << c.finger;  // on surface
+    EXPECT_NEAR(c.nhat_OC.norm(), 1.0, 1e-9);
+    contacts.push_back({c.p_OC, c.nhat_OC});
+  }
+  // Penetration: every hull sample of every link, not the planner's subsample.
+  double deepest = std::numeric_limits<double>::infinity();
+  for (int l = 0; l < hand.num_links(); ++l) {
+    const kinematics::LinkHull& hull = hand.link(l).hull;
+    const Eigen::Isometry3d X_OL = g.X_OH * data.X_HL[l];
+    for (int s = 0; s < hull.samples.cols(); ++s) {
+      deepest = std::min(
+          deepest, object.SignedDistance(X_OL * Eigen::Vector3d(hull.samples.col(s))).distance);
+    }
+    if (o.table) {
+      for (int v = 0; v < hull.vertices.cols(); ++v) {
+        EXPECT_GE((X_OL * Eigen::Vector3d(hull.vertices.col(v))).z(),
+                  object.bounds().min().z() - 1e-3);
+      }
+    }
+  }
+  EXPECT_GE(deepest, -1e-3);
+  // Quality library on the returned contacts: force closure, and the reported numbers.
+  quality::QualityOptions q;
+  q.friction = o.friction;
+  q.cone_edges = o.cone_edges;
+  quality::WrenchFrame f;
+  f.center = object.center();
+  f.torque_scale = object.torque_scale();
+  const quality::GraspQuality gq = quality::EvaluateGraspQuality(contacts, q, f);
+  EXPECT_TRUE(gq.force_closure);
+  EXPECT_GT(gq.J, 0.0);
+  // Same inputs, same deterministic code: equal to rounding.
+  EXPECT_NEAR(gq.J_normalized, g.quality.J_normalized, 1e-12);
+}
+
+class PrimitiveSynthesisTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PrimitiveSynthesisTest, ReturnsAnAcceptedGrasp) {
+  const meshes::ObjectModel object = meshes::LoadObject(GetParam());
+  SynthesisOptions o;
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
+  ASSERT_TRUE(r.plan.grasp.has_value());
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+  EXPECT_EQ(r.plan.stats.seeds_tried, static_cast<int>(r.seeds.size()));
+  EXPECT_GT(r.plan.stats.quality_evaluations, 0);
+  EXPECT_FALSE(r.get_backend_details<opt::NloptBackend>().empty());
+}
+
+// The optimiser against 1,000 random preform samples of the same grasp type, each realised by
+// the same IK and judged by the same acceptance check: its J is at least the best accepted one.
+TEST_P(PrimitiveSynthesisTest, BeatsTheBestOfAThousandRandomSamples) {
+  const meshes::ObjectModel object = meshes::LoadObject(GetParam());
+  const kinematics::HandModel& hand = Barrett8();
+  SynthesisOptions o;
+  const SynthesisResult r = BestGrasp(object, hand, o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;
+  const taxonomy::GraspType type = r.plan.grasp->type;
+  const std::vector<taxonomy::Preform> preforms = taxonomy::MakePreforms(
+      planning::VirtualPrimitive(object), {type}, taxonomy::ComputeHandLayout(hand));
+  ASSERT_FALSE(preforms.empty());
+  quality::QualityOptions q;
+  planning::AcceptanceOptions a;
+  kinematics::HandData data(hand);
+  std::mt19937_64 rng(12345);
+  double best_random = -std::numeric_limits<double>::infinity();
+  int accepted = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const taxonomy::Preform& pf = preforms[rng() % preforms.size()];
+    taxonomy::PreformVector theta = pf.central();
+    for (int j = 0; j < pf.num_params(); ++j) {
+      theta[j] = std::uniform_real_distribution<double>(pf.lower()[j], pf.upper()[j])(rng);
+    }
+    taxonomy::PreformContacts pc;
+    if (pf.ComputeContacts(object, theta, &pc) != taxonomy::PreformStatus::kOk) continue;
+    // The realised grasp keeps these contacts, so its J is theirs: realise (IK, the costly part)
+    // only the samples that would improve on the best so far.
+    std::vector<quality::Contact> cs;
+    for (int c = 0; c < pc.count; ++c) cs.push_back(pc.contacts[c].contact);
+    quality::WrenchFrame f{object.center(), object.torque_scale()};
+    if (!(quality::EvaluateGraspQuality(cs, q, f).J > best_random)) continue;
+    kinematics::IkResult ik;
+    planning::PlannedGrasp g = planning::RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
+    g.quality = planning::ReportedQuality(object, g, q);
+    if (!(g.quality.J > best_random)) continue;  // only a better one needs the full check
+    if (planning::CheckAcceptance(object, hand, g, a, &data).accepted) {
+      best_random = g.quality.J;
+      ++accepted;
+    }
+  }
+  // Ties are common (symmetric optima, e.g. J = 3 on a box): compare with a 1e-9 relative slack.
+  EXPECT_GE(r.plan.grasp->quality.J, best_random * (1 - 1e-9))
+      << "best of " << accepted << " improving accepted random samples";
+}
+
+INSTANTIATE_TEST_SUITE_P(Primitives, PrimitiveSynthesisTest, ::testing::ValuesIn(PrimitiveSpecs()));
+
+TEST(SynthesisTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
+  // A 0.5 m sphere: the fingertips cannot span it.
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.25");
+  const SynthesisResult r = BestGrasp(object, Barrett8(), SynthesisOptions{});
+  EXPECT_EQ(r.plan.status, planning::PlanStatus::kUnreachable) << r.plan.message;
+  EXPECT_FALSE(r.plan.grasp.has_value());
+  // No hang: a handful of IK / Ipopt attempts (generous bound for a loaded CI machine).
+  EXPECT_LT(r.plan.stats.time_ms, 5000.0);
+}
+
+TEST(SynthesisTest, GraspTypeNotAllowedByThePrimitiveIsUnreachableImmediately) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  SynthesisOptions o;
+  o.grasp_types = {taxonomy::GraspType::kPinch};  // Table 2: a sphere allows no pinch
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  EXPECT_EQ(r.plan.status, planning::PlanStatus::kUnreachable);
+  EXPECT_TRUE(r.seeds.empty());
+  EXPECT_LT(r.plan.stats.time_ms, 100.0);
+}
+
+TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
+  // Not interruptible: a mesh's virtual-primitive fit (before the first time check, tens of ms
+  // on a YCB scan) and one IK call (RealizeGrasp, ~5-40 ms on a loaded machine); the machine
+  // running the tests may deschedule us for ~100 ms. So the limits tested are 400 ms on an
+  // analytic object and 1 s on a scan, where 10 % covers that.
+  const meshes::ObjectModel cylinder = meshes::LoadObject("cylinder:0.035,0.14");
+  const meshes::ObjectModel scan =
+      meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/003_cracker_box.obj");
+  for (const double limit_ms : {400.0, 1000.0}) {
+    const meshes::ObjectModel& object = limit_ms < 500 ? cylinder : scan;
+    SynthesisOptions o;
+    o.time_limit_ms = limit_ms;
+    o.screening_samples = 50;  // more work than fits: the limit must bind
+    o.nlopt_seeds = 40;
+    o.nlopt_evaluations_per_seed = 200;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    const double wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // The bound on the reported time.
+    EXPECT_LE(r.plan.stats.time_ms, 1.10 * limit_ms) << r.summary.BriefReport();
+    // The caller's wall clock agrees with the report (generous: on a loaded 2-core machine one
+    // descheduling between the two clock reads costs ~100 ms).
+    EXPECT_LE(wall_ms, r.plan.stats.time_ms + 300.0);
+  }
+}
+
+TEST(SynthesisTest, EvaluationLimitIsHonoured) {
+  // Every quality evaluation counts (θ stage and hand stage alike); with a time limit the
+  // anytime continuation spends the rest, so the count ends exactly at the limit.
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  for (const long limit : {25L, 60L, 150L}) {
+    SynthesisOptions o;
+    o.max_evaluations = limit;
+    o.time_limit_ms = 30000;  // never binds
+    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    EXPECT_EQ(r.plan.stats.quality_evaluations, limit) << r.summary.BriefReport();
+    EXPECT_TRUE(r.summary.evaluation_limit_hit);
+    EXPECT_FALSE(r.summary.time_limit_hit);
+    // The θ stage keeps half of the budget for the hand stage, where grasps are accepted.
+    if (limit >= 60) {
+      EXPECT_TRUE(r.is_success()) << limit << ": " << r.plan.message;
+    }
+  }
+}
+
+TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
+  const meshes::ObjectModel a = meshes::LoadObject("sphere:0.045");
+  const meshes::ObjectModel b = meshes::LoadObject("cylinder:0.035,0.14");
+  const SynthesisOptions o;
+  const SynthesisResult sa = BestGrasp(a, Barrett8(), o);
+  const SynthesisResult sb = BestGrasp(b, Barrett8(), o);
+  SynthesisResult ta, tb;
+  std::thread th1([&] { ta = BestGrasp(a, Barrett8(), o); });
+  std::thread th2([&] { tb = BestGrasp(b, Barrett8(), o); });
+  th1.join();
+  th2.join();
+  for (const auto& [seq, par] : {std::pair{&sa, &ta}, std::pair{&sb, &tb}}) {
+    ASSERT_EQ(seq->plan.status, par->plan.status);
+    ASSERT_EQ(seq->plan.grasp.has_value(), par->plan.grasp.has_value());
+    if (!seq->plan.grasp) continue;
+    // Bit-identical: no shared mutable state, deterministic per seed.
+    EXPECT_EQ(seq->plan.grasp->quality.J, par->plan.grasp->quality.J);
+    EXPECT_EQ(seq->plan.grasp->q, par->plan.grasp->q);
+    EXPECT_TRUE(seq->plan.grasp->X_OH.matrix() == par->plan.grasp->X_OH.matrix());
+    EXPECT_EQ(seq->plan.stats.quality_evaluations, par->plan.stats.quality_evaluations);
+  }
+}
+
+// The anytime trace: J strictly increases, times and evaluation counts do not decrease, every
+// point is within the call, and the last point is the returned grasp (its J from the
+// ray-shooting LP, the returned one from the quality library's full evaluation of the same
+// contacts: the same number up to the LP's round-off).
+TEST(SynthesisTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  std::vector<planning::PlanProgress> trace;
+  SynthesisOptions o;
+  o.time_limit_ms = 300;  // includes the anytime continuation
+  o.on_improvement = [&](const planning::PlanProgress& p) { trace.push_back(p); };
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;
+  ASSERT_FALSE(trace.empty());
+  for (size_t i = 1; i < trace.size(); ++i) {
+    EXPECT_GT(trace[i].J, trace[i - 1].J);
+    EXPECT_GE(trace[i].time_ms, trace[i - 1].time_ms);
+    EXPECT_GE(trace[i].evaluations, trace[i - 1].evaluations);
+  }
+  EXPECT_LE(trace.back().time_ms, r.plan.stats.time_ms);
+  EXPECT_LE(trace.back().evaluations, r.plan.stats.quality_evaluations);
+  EXPECT_NEAR(trace.back().J, r.plan.grasp->quality.J, 1e-9 * std::max(1.0, trace.back().J));
+}
+
+// With a time limit the planner keeps searching until the limit (anytime continuation): J is at
+// least the no-limit answer's, which is where its trace passes first (same seed, same stream
+// up to that point), and the limit still holds.
+TEST(SynthesisTest, TimeLimitBuysAtLeastTheUnlimitedAnswer) {
+  const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
+  const SynthesisResult unlimited = BestGrasp(object, Barrett8(), SynthesisOptions{});
+  ASSERT_TRUE(unlimited.is_success()) << unlimited.plan.message;
+  SynthesisOptions o;
+  o.time_limit_ms = 1.5 * unlimited.plan.stats.time_ms + 200;  // room beyond the pipeline
+  const SynthesisResult limited = BestGrasp(object, Barrett8(), o);
+  ASSERT_TRUE(limited.is_success()) << limited.plan.message;
+  ExpectAcceptedIndependently(object, Barrett8(), *limited.plan.grasp, o);
+  EXPECT_GE(limited.plan.grasp->quality.J, unlimited.plan.grasp->quality.J * (1 - 1e-12));
+  EXPECT_GT(limited.plan.stats.quality_evaluations, unlimited.plan.stats.quality_evaluations);
+  EXPECT_LE(limited.plan.stats.time_ms, 1.10 * o.time_limit_ms);
+}
+
+// Passing the virtual primitive is the same computation as letting BestGrasp fit it.
+TEST(SynthesisTest, GivenVirtualPrimitiveGivesTheSameAnswer) {
+  const meshes::ObjectModel object = meshes::LoadObject("cup");
+  const SynthesisOptions o;
+  const SynthesisResult fitted = BestGrasp(object, Barrett8(), o);
+  const SynthesisResult given =
+      BestGrasp(object, planning::VirtualPrimitive(object), Barrett8(), o);
+  ASSERT_EQ(fitted.plan.status, given.plan.status);
+  ASSERT_TRUE(given.plan.grasp.has_value()) << given.plan.message;
+  EXPECT_EQ(fitted.plan.grasp->quality.J, given.plan.grasp->quality.J);
+  EXPECT_EQ(fitted.plan.grasp->q, given.plan.grasp->q);
+  EXPECT_EQ(fitted.plan.stats.quality_evaluations, given.plan.stats.quality_evaluations);
+  ExpectAcceptedIndependently(object, Barrett8(), *given.plan.grasp, o);
+}
+
+// The optional Ipopt stages (off by default) run end to end inside BestGrasp: with the
+// hand-aware search off, seeds whose θ* is rejected go to Ipopt feasibility restoration and the
+// margin NLP; every solve reports a real Ipopt status and iteration count, the per-iteration
+// wall-clock cap keeps them bounded, and whatever is returned passes the independent check.
+TEST(SynthesisTest, OptionalIpoptStagesRunEndToEnd) {
+  const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
+  SynthesisOptions o;
+  o.hand_search_evaluations = 0;
+  o.run_ipopt_stage = true;
+  o.run_ipopt_margin = true;
+  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  const auto& solves = r.get_backend_details<opt::IpoptBackend>();
+  ASSERT_FALSE(solves.empty()) << r.summary.BriefReport();
+  EXPECT_EQ(static_cast<int>(solves.size()), r.summary.ipopt_solves);
+  long iterations = 0;
+  for (const opt::IpoptBackendDetails& d : solves) {
+    EXPECT_NE(d.application_status, -199) << d.status_name;  // Ipopt set it
+    EXPECT_TRUE(d.message.empty()) << d.message;             // nothing threw
+    EXPECT_GE(d.iterations, 0);
+    EXPECT_LE(d.iterations, o.ipopt_max_iterations);
+    iterations += d.iterations;
+  }
+  EXPECT_EQ(iterations, r.summary.ipopt_iterations);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;  // the cone's spherical seed is accepted
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+}
+
+TEST(SynthesisTest, InvalidOptionsNameTheField) {
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  SynthesisOptions o;
+  o.friction = -0.1;
+  try {
+    BestGrasp(object, Barrett8(), o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos) << e.what();
+  }
+  o = SynthesisOptions{};
+  o.cone_edges = 2;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("cone_edges"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace trigrasp::planning

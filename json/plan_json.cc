@@ -5,6 +5,7 @@
 #include "json/meshes_json.h"
 #include "json/output.h"
 #include "json/quality_json.h"
+#include "opt/nlopt_backend.h"
 #include "taxonomy/grasp_type.h"
 
 namespace trigrasp::json {
@@ -54,20 +55,55 @@ nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
           {"max_reach_error_m", JsonNumber(grasp.max_reach_error_m)}};
 }
 
-nlohmann::json PlanResultToJson(const planning::PlanResult& result,
-                                const meshes::ObjectModel& object,
-                                const kinematics::HandModel& hand, const PlanJsonContext& context) {
+nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
+                                  const planning::PlannerOptions& options) {
+  const planning::Budget& budget = request.budget;
+  nlohmann::json settings = {
+      {"friction", request.quality.friction},
+      {"cone_edges", request.quality.cone_edges},
+      {"seed", request.seed},
+      {"time_limit_ms",
+       budget.time_limit_ms > 0 ? nlohmann::json(budget.time_limit_ms) : nlohmann::json(nullptr)},
+      {"max_evaluations", budget.max_evaluations > 0 ? nlohmann::json(budget.max_evaluations)
+                                                     : nlohmann::json(nullptr)},
+      {"table", request.acceptance.table},
+      {"grasp_types", nlohmann::json::array()}};
+  for (taxonomy::GraspType t : request.GraspTypesToTry()) {
+    settings["grasp_types"].push_back(std::string(taxonomy::GraspTypeName(t)));
+  }
+  if (request.acceptance.table) settings["z_table"] = request.acceptance.z_table;
+  switch (options.planner) {
+    case planning::PlannerKind::kRandom:
+      settings["trials_per_type"] = options.random.trials_per_type;
+      settings["max_rounds"] = options.random.max_rounds;
+      settings["perturbation"] = options.random.perturbation;
+      settings["j_threshold"] = options.random.j_threshold;
+      break;
+    case planning::PlannerKind::kOptimize:
+      settings["nlopt_algorithm"] =
+          std::string(opt::NloptAlgorithmName(options.optimize.nlopt_algorithm));
+      settings["ipopt_stage"] = options.optimize.run_ipopt_stage;
+      break;
+  }
+  return settings;
+}
+
+nlohmann::json PlanToJson(const planning::PlanRequest& request,
+                          const planning::PlannerOptions& options,
+                          const planning::PlanResult& result, const std::string& hand_source) {
+  const meshes::ObjectModel& object = *request.object;
   nlohmann::json j;
   j["status"] = std::string(planning::PlanStatusName(result.status));
   j["message"] = result.message;
   j["object"] = {{"source", object.source()},
                  {"center", Vec(object.center())},
                  {"torque_scale", JsonNumber(object.torque_scale())},
-                 {"primitive", PlanPrimitiveToJson(context.primitive, context.fit_score)}};
-  j["hand"] = context.hand_name.empty() ? hand.name() : context.hand_name;
-  j["planner"] = context.planner;
-  j["settings"] = context.settings.is_null() ? nlohmann::json::object() : context.settings;
-  j["grasp"] = result.grasp ? PlannedGraspToJson(*result.grasp, hand) : nlohmann::json(nullptr);
+                 {"primitive", PlanPrimitiveToJson(request.virtual_primitive, request.fit_score)}};
+  j["hand"] = hand_source.empty() ? request.hand->name() : hand_source;
+  j["planner"] = std::string(planning::PlannerKindName(options.planner));
+  j["settings"] = PlanSettingsToJson(request, options);
+  j["grasp"] =
+      result.grasp ? PlannedGraspToJson(*result.grasp, *request.hand) : nlohmann::json(nullptr);
   j["stats"] = {{"time_ms", JsonNumber(result.stats.time_ms)},
                 {"quality_evaluations", result.stats.quality_evaluations},
                 {"solver_iterations", result.stats.solver_iterations},

@@ -8,18 +8,11 @@
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "meshes/primitives.h"
-#include "planning/acceptance.h"
+#include "planning/plan_request.h"
+#include "planning/plan_result.h"
+#include "planning/planner.h"
 
 namespace trigrasp::json {
-
-/// What the plan JSON says about the run besides the result itself.
-struct PlanJsonContext {
-  std::string hand_name;        ///< `hand` (the --hand argument, e.g. "barrett8").
-  std::string planner;          ///< `planner`: "optimize" or "random".
-  nlohmann::json settings;      ///< `settings` (friction, cone_edges, seed, ...), as given.
-  meshes::Primitive primitive;  ///< the virtual primitive the preforms used (object frame).
-  double fit_score = 1.0;       ///< its fit score (1 for an analytic primitive object).
-};
 
 /// The contract §6 primitive block: {"primitive", "dimensions", "pose", "fit_score"}.
 nlohmann::json PlanPrimitiveToJson(const meshes::Primitive& primitive, double fit_score);
@@ -33,10 +26,21 @@ nlohmann::json PoseToJson(const Eigen::Isometry3d& X);
 nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
                                   const kinematics::HandModel& hand);
 
-/// The whole contract §7 document: status, message, object, hand, planner, settings, grasp (null
-/// when none), stats.
-nlohmann::json PlanResultToJson(const planning::PlanResult& result,
-                                const meshes::ObjectModel& object,
-                                const kinematics::HandModel& hand, const PlanJsonContext& context);
+/// @brief The contract §7 `settings` block of a plan: friction, cone_edges, seed,
+/// time_limit_ms and max_evaluations (null when 0), table (with z_table when set), grasp_types
+/// (the ones tried: PlanRequest::GraspTypesToTry), and the chosen planner's knobs (random:
+/// trials_per_type, max_rounds, perturbation, j_threshold; optimize: nlopt_algorithm,
+/// ipopt_stage).
+nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
+                                  const planning::PlannerOptions& options);
+
+/// @brief The whole contract §7 document of a plan: status, message, object (source, center,
+/// torque_scale, the request's virtual primitive with its fit score), hand, planner, settings
+/// (PlanSettingsToJson), grasp (null when none), stats.
+/// @param[in] hand_source what `hand` says: the name or path the hand was loaded from (""
+///   = the hand's own name), so that `trigrasp validate` can load it again.
+nlohmann::json PlanToJson(const planning::PlanRequest& request,
+                          const planning::PlannerOptions& options,
+                          const planning::PlanResult& result, const std::string& hand_source = "");
 
 }  // namespace trigrasp::json

@@ -4,7 +4,9 @@ trigrasp_library(planning
   SOURCES
     acceptance.cc
     optimizer.cc
+    plan_request.cc
     plan_result.cc
+    planner.cc
     random_planner.cc
     realize.cc
     virtual_primitive.cc

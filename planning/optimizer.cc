@@ -27,6 +27,9 @@ namespace trigrasp::planning {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Largest linearised cone the optimiser takes (its θ-stage workspace and the Ipopt rows).
+constexpr int kMaxConeEdges = 64;
 using taxonomy::PreformContacts;
 using taxonomy::PreformStatus;
 using taxonomy::PreformVector;
@@ -38,8 +41,8 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Wall-clock and evaluation budget of one query.
-struct Budget {
+// What one query has spent of its wall-clock and evaluation budget.
+struct BudgetTracker {
   Clock::time_point start;
   Clock::time_point deadline;
   long max_evaluations = 0;  // 0 = unlimited
@@ -64,7 +67,7 @@ class ThetaObjective {
  public:
   ThetaObjective(const meshes::ObjectModel& object, const taxonomy::Preform& preform,
                  const quality::QualityOptions& qopt, const quality::WrenchFrame& frame,
-                 quality::RayShootingWorkspace* ws, Budget* budget)
+                 quality::RayShootingWorkspace* ws, BudgetTracker* budget)
       : object_(object), preform_(preform), qopt_(qopt), frame_(frame), ws_(ws), budget_(budget) {}
 
   double Value(const PreformVector& theta, Eigen::VectorXd* grad) {
@@ -116,7 +119,7 @@ class ThetaObjective {
   quality::QualityOptions qopt_;
   quality::WrenchFrame frame_;
   quality::RayShootingWorkspace* ws_;
-  Budget* budget_;
+  BudgetTracker* budget_;
   PreformContacts contacts_, fd_p_, fd_m_;
   std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs_;
   std::array<taxonomy::PreformJacobian, taxonomy::kMaxPreformContacts> dp_;
@@ -132,8 +135,9 @@ class RealizedObjective {
  public:
   RealizedObjective(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                     const taxonomy::Preform& preform, const quality::QualityOptions& qopt,
-                    const quality::WrenchFrame& frame, const planning::AcceptanceOptions& aopt,
-                    quality::RayShootingWorkspace* ws, kinematics::HandData* data, Budget* budget)
+                    const quality::WrenchFrame& frame, const AcceptanceOptions& aopt,
+                    quality::RayShootingWorkspace* ws, kinematics::HandData* data,
+                    BudgetTracker* budget)
       : object_(object),
         hand_(hand),
         preform_(preform),
@@ -158,8 +162,7 @@ class RealizedObjective {
       return -3.0 + 0.5 * (rs.J_normalized + 1.0);  // [-3, -2]
     }
     kinematics::IkResult ik;
-    planning::PlannedGrasp g =
-        planning::RealizeGrasp(hand_, preform_, theta, contacts_, {}, data_, &ik);
+    PlannedGrasp g = RealizeGrasp(hand_, preform_, theta, contacts_, {}, data_, &ik);
     if (realizations_ == 0) first_ik_residual_m_ = ik.max_residual_m;
     ++realizations_;
     ik_iterations_ += ik.iterations;
@@ -168,11 +171,10 @@ class RealizedObjective {
     g.quality.J_normalized = rs.J_normalized;
     g.quality.s = rs.s;
     g.quality.d = rs.d;
-    const planning::AcceptanceReport rep =
-        planning::CheckAcceptance(object_, hand_, g, aopt_, data_);
+    const AcceptanceReport rep = CheckAcceptance(object_, hand_, g, aopt_, data_);
     if (rep.accepted) {
       if (!best_ || rs.J_normalized > best_jn_) {
-        planning::StoreAcceptanceMeasures(rep, &g);
+        StoreAcceptanceMeasures(rep, &g);
         best_ = std::move(g);
         best_jn_ = rs.J_normalized;
         best_theta_ = theta;
@@ -185,7 +187,7 @@ class RealizedObjective {
     return -2.0 + 0.9 / (1.0 + v) + 0.1 * rs.J_normalized;  // (-2, -1]
   }
 
-  const std::optional<planning::PlannedGrasp>& best() const { return best_; }
+  const std::optional<PlannedGrasp>& best() const { return best_; }
   double best_jn() const { return best_jn_; }
   const PreformVector& best_theta() const { return best_theta_; }
   double first_ik_residual_m() const { return first_ik_residual_m_; }
@@ -193,13 +195,11 @@ class RealizedObjective {
   long realizations() const { return realizations_; }
   const std::string& last_rejection() const { return last_rejection_; }
   /// Called with each new best accepted grasp as soon as it is found (the anytime trace).
-  void set_on_best(std::function<void(const planning::PlannedGrasp&, double)> f) {
-    on_best_ = std::move(f);
-  }
+  void set_on_best(std::function<void(const PlannedGrasp&, double)> f) { on_best_ = std::move(f); }
 
  private:
   // Σ over the acceptance limits of max(0, measured / limit − 1) (+1 for joints off limits).
-  double Violation(const planning::AcceptanceReport& rep) const {
+  double Violation(const AcceptanceReport& rep) const {
     auto excess = [](double measured, double limit) {
       return std::max(0.0, measured / std::max(limit, 1e-6) - 1.0);
     };
@@ -216,20 +216,20 @@ class RealizedObjective {
   const taxonomy::Preform& preform_;
   quality::QualityOptions qopt_;
   quality::WrenchFrame frame_;
-  planning::AcceptanceOptions aopt_;
+  AcceptanceOptions aopt_;
   quality::RayShootingWorkspace* ws_;
   kinematics::HandData* data_;
-  Budget* budget_;
+  BudgetTracker* budget_;
   PreformContacts contacts_;
   std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs_;
-  std::optional<planning::PlannedGrasp> best_;
+  std::optional<PlannedGrasp> best_;
   double best_jn_ = -1;
   PreformVector best_theta_;
   double first_ik_residual_m_ = std::numeric_limits<double>::infinity();
   long ik_iterations_ = 0;
   long realizations_ = 0;
   std::string last_rejection_ = "not evaluated";
-  std::function<void(const planning::PlannedGrasp&, double)> on_best_;
+  std::function<void(const PlannedGrasp&, double)> on_best_;
 };
 
 struct Seed {
@@ -241,11 +241,12 @@ struct Seed {
 
 // Grasp of a hand configuration whose pads touch the object: contacts are the pads' nearest
 // surface points with the inward surface normal there.
-planning::PlannedGrasp GraspFromConfiguration(
-    const meshes::ObjectModel& object, const kinematics::HandModel& hand,
-    const taxonomy::Preform& preform, const PreformVector& theta, const Eigen::Isometry3d& X_OH,
-    const Eigen::VectorXd& q, kinematics::HandData* data) {
-  planning::PlannedGrasp g;
+PlannedGrasp GraspFromConfiguration(const meshes::ObjectModel& object,
+                                    const kinematics::HandModel& hand,
+                                    const taxonomy::Preform& preform, const PreformVector& theta,
+                                    const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& q,
+                                    kinematics::HandData* data) {
+  PlannedGrasp g;
   g.type = preform.type();
   g.preform = preform.Describe(theta);
   g.X_OH = X_OH;
@@ -255,7 +256,7 @@ planning::PlannedGrasp GraspFromConfiguration(
     const kinematics::PadId pad = preform.pad(i);
     const Eigen::Vector3d p_O = X_OH * data->pads[static_cast<int>(pad)].p_HP;
     const meshes::SignedDistanceResult sd = object.SignedDistance(p_O);
-    planning::GraspContact c;
+    GraspContact c;
     c.pad = pad;
     c.finger = std::string(kinematics::PadFinger(pad));
     c.link = hand.pad(pad).link_name;
@@ -268,21 +269,11 @@ planning::PlannedGrasp GraspFromConfiguration(
 
 }  // namespace
 
-bool SynthesisOptions::IsValid(std::string* error) const {
+bool OptimizerOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& msg) {
     if (error != nullptr) *error = msg;
     return false;
   };
-  if (!(friction >= 0) || !std::isfinite(friction))
-    return fail("friction: must be finite and >= 0");
-  if (cone_edges < 3 || cone_edges > 64) return fail("cone_edges: must be in 3..64");
-  if (!(time_limit_ms >= 0) || !std::isfinite(time_limit_ms)) {
-    return fail("time_limit_ms: must be finite and >= 0 (0 = no limit)");
-  }
-  if (max_evaluations < 0) return fail("max_evaluations: must be >= 0 (0 = unlimited)");
-  if (!(max_reach_error_m > 0)) return fail("max_reach_error_m: must be > 0");
-  if (!(max_surface_distance_m > 0)) return fail("max_surface_distance_m: must be > 0");
-  if (!(max_penetration_m >= 0)) return fail("max_penetration_m: must be >= 0");
   if (screening_samples < 0) return fail("screening_samples: must be >= 0");
   if (nlopt_seeds < 0) return fail("nlopt_seeds: must be >= 0");
   if (nlopt_evaluations_per_seed < 1) return fail("nlopt_evaluations_per_seed: must be >= 1");
@@ -300,7 +291,7 @@ bool SynthesisOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::string SynthesisSummary::BriefReport() const {
+std::string OptimizerSummary::BriefReport() const {
   std::ostringstream s;
   s << "time " << time_ms << " ms (θ stage " << nlopt_stage_ms << ", hand stage " << hand_stage_ms
     << "), " << quality_evaluations << " quality evaluations, " << seeds_total << " seeds ("
@@ -311,27 +302,31 @@ std::string SynthesisSummary::BriefReport() const {
   return s.str();
 }
 
-SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
-                          const SynthesisOptions& options) {
+OptimizerResult PlanOptimize(const PlanRequest& request, const OptimizerOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("SynthesisOptions::" + error);
-  return BestGrasp(object, planning::VirtualPrimitive(object), hand, options);
-}
-
-SynthesisResult BestGrasp(const meshes::ObjectModel& object,
-                          const meshes::Primitive& virtual_primitive,
-                          const kinematics::HandModel& hand, const SynthesisOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("SynthesisOptions::" + error);
-  SynthesisResult result;
-  Budget budget;
+  if (!request.IsValid(&error)) throw std::invalid_argument(error);
+  if (!options.IsValid(&error)) throw std::invalid_argument("optimizer: " + error);
+  if (request.quality.cone_edges > kMaxConeEdges) {
+    throw std::invalid_argument("optimizer: cone_edges: must be in 3.." +
+                                std::to_string(kMaxConeEdges));
+  }
+  if (options.run_ipopt_stage &&
+      request.quality.model != quality::ContactModel::kPointWithFriction) {
+    throw std::invalid_argument(
+        "optimizer: run_ipopt_stage: the Ipopt rows support only the point_with_friction model");
+  }
+  const meshes::ObjectModel& object = *request.object;
+  const kinematics::HandModel& hand = *request.hand;
+  const Budget& limits = request.budget;
+  OptimizerResult result;
+  BudgetTracker budget;
   budget.start = Clock::now();
   // No limit (0): a deadline a day away.
-  const double limit_ms = options.time_limit_ms > 0 ? options.time_limit_ms : 86400e3;
+  const double limit_ms = limits.time_limit_ms > 0 ? limits.time_limit_ms : 86400e3;
   budget.deadline = budget.start + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double, std::milli>(limit_ms));
-  budget.max_evaluations = options.max_evaluations;
-  auto finish = [&](planning::PlanStatus status, std::string message) {
+  budget.max_evaluations = limits.max_evaluations;
+  auto finish = [&](PlanStatus status, std::string message) {
     result.plan.status = status;
     result.plan.message = std::move(message);
     result.summary.time_ms = MsSince(budget.start);
@@ -347,39 +342,20 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
     return result;
   };
 
-  {
-    planning::AcceptanceOptions limits;
-    limits.max_reach_error_m = options.max_reach_error_m;
-    limits.max_penetration_m = options.max_penetration_m;
-    if (std::string why; planning::TooSmallForAcceptance(object, limits, &why)) {
-      return finish(planning::PlanStatus::kUnreachable, why);
-    }
+  if (std::string why; TooSmallForAcceptance(object, request.acceptance, &why)) {
+    return finish(PlanStatus::kUnreachable, why);
   }
-  // Virtual primitive and the grasp types it allows (Table 2).
-  const meshes::Primitive& primitive = virtual_primitive;
-  std::vector<taxonomy::GraspType> types;
-  if (options.grasp_types.empty()) {
-    types = taxonomy::AllowedGraspTypes(primitive.shape);
-  } else {
-    for (taxonomy::GraspType t : options.grasp_types) {
-      if (taxonomy::IsAllowed(t, primitive.shape)) types.push_back(t);
-    }
-    if (types.empty()) {
-      return finish(planning::PlanStatus::kUnreachable,
-                    "no requested grasp type is allowed for a " +
-                        meshes::PrimitiveName(primitive.shape) + " (taxonomy Table 2)");
-    }
-  }
+  // The grasp types the virtual primitive allows (Table 2), or the requested ones.
+  const meshes::Primitive& primitive = request.virtual_primitive;
+  const std::vector<taxonomy::GraspType> types = request.GraspTypesToTry();
   const taxonomy::HandLayout layout = taxonomy::ComputeHandLayout(hand);
   const std::vector<taxonomy::Preform> preforms = taxonomy::MakePreforms(primitive, types, layout);
 
-  quality::QualityOptions qopt;
-  qopt.friction = options.friction;
-  qopt.cone_edges = options.cone_edges;
+  const quality::QualityOptions& qopt = request.quality;
   quality::WrenchFrame frame;
   frame.center = object.center();
   frame.torque_scale = object.torque_scale();
-  quality::RayShootingWorkspace ws(taxonomy::kMaxPreformContacts, options.cone_edges);
+  quality::RayShootingWorkspace ws(taxonomy::kMaxPreformContacts, qopt.cone_edges);
 
   // ---- 1. Screening: central θ plus uniform samples, per seed ----
   // The θ stage may use at most half of the time budget; the rest is kept for the hand stage.
@@ -387,12 +363,12 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // Likewise at most half of an evaluation budget.
   auto theta_time_left = [&]() {
     return Clock::now() < theta_deadline && budget.TimeLeft() &&
-           (options.max_evaluations == 0 || 2 * budget.evaluations < options.max_evaluations);
+           (limits.max_evaluations == 0 || 2 * budget.evaluations < limits.max_evaluations);
   };
   std::vector<Seed> seeds;
   for (size_t k = 0; k < preforms.size(); ++k) {
     const taxonomy::Preform& pf = preforms[k];
-    std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + k);
+    std::mt19937_64 rng(request.seed * 0x9E3779B97F4A7C15ULL + k);
     ThetaObjective objective(object, pf, qopt, frame, &ws, &budget);
     Seed seed;
     seed.preform = static_cast<int>(k);
@@ -468,29 +444,24 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // ---- 3. Hand stage: the hand-aware θ search, then (optionally) Ipopt ----
   const Clock::time_point hand_start = Clock::now();
   kinematics::HandData data(hand);
-  planning::AcceptanceOptions aopt;
-  aopt.max_reach_error_m = options.max_reach_error_m;
-  aopt.max_surface_distance_m = options.max_surface_distance_m;
-  aopt.max_penetration_m = options.max_penetration_m;
-  aopt.table = options.table;
-  aopt.z_table = object.bounds().min().z();
-  planning::AcceptanceOptions search_aopt = aopt;
+  AcceptanceOptions aopt = request.acceptance;
+  aopt.exact_penetration = true;  // the measures of a reported grasp are exact
+  AcceptanceOptions search_aopt = aopt;
   search_aopt.exact_penetration = false;  // the final check below reports exact measures
-  const double reserve_s = options.time_limit_ms > 0 ? 0.1e-3 * options.time_limit_ms : 0.0;
+  const double reserve_s = limits.time_limit_ms > 0 ? 0.1e-3 * limits.time_limit_ms : 0.0;
   auto hand_time_left = [&]() {
     return budget.TimeLeft() && budget.RemainingSeconds() >= reserve_s;
   };
-  std::optional<planning::PlannedGrasp> best;
+  std::optional<PlannedGrasp> best;
   double best_jn = -1;
   std::string last_reason = "no seed reached the hand stage";
   // Every improvement of the best accepted grasp, for the anytime trace.
-  auto improved = [&](const planning::PlannedGrasp& g, double jn) {
+  auto improved = [&](const PlannedGrasp& g, double jn) {
     if (best && jn <= best_jn) return;
     best = g;
     best_jn = jn;
-    if (options.on_improvement) {
-      options.on_improvement(
-          planning::PlanProgress{MsSince(budget.start), budget.evaluations, g.quality.J});
+    if (request.on_progress) {
+      request.on_progress(PlanProgress{MsSince(budget.start), budget.evaluations, g.quality.J});
     }
   };
   // Optional Ipopt stage from the normal-matched IK solution at θ*: feasibility restoration
@@ -503,22 +474,21 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       return;
     }
     kinematics::IkResult ik;
-    planning::RealizeOptions ropt;
+    RealizeOptions ropt;
     ropt.match_normals = true;
-    const planning::PlannedGrasp g0 =
-        planning::RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
+    const PlannedGrasp g0 = RealizeGrasp(hand, pf, seed.theta, contacts, ropt, &data, &ik);
     result.summary.ik_iterations += ik.iterations;
     if (ik.max_residual_m >= 0.05) return;
     opt::internal::HandProblemSettings hs;
     hs.penetration_allowance_m = options.ipopt_penetration_allowance_m;
-    hs.table = options.table;
+    hs.table = aopt.table;
     hs.z_table = aopt.z_table;
     std::vector<kinematics::PadId> pads;
     for (int c = 0; c < pf.num_contacts(); ++c) pads.push_back(pf.pad(c));
     opt::internal::HandMarginProblem problem(object, hand, pads, g0.X_OH, hs);
     opt::MarginSettings ms;
-    ms.wrench.friction = options.friction;
-    ms.wrench.cone_edges = options.cone_edges;
+    ms.wrench.friction = qopt.friction;
+    ms.wrench.cone_edges = qopt.cone_edges;
     ms.wrench.center = frame.center;
     ms.wrench.torque_scale = frame.torque_scale;
     ms.max_iterations = options.ipopt_max_iterations;
@@ -542,14 +512,13 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       // Only a point meeting its rows (pads on the surface within the acceptance tolerance)
       // gives a grasp: the contacts are the pads' nearest surface points.
       if (!sol.solved || !sol.z.allFinite()) return false;
-      if (sol.max_constraint_violation > 0.5 * options.max_surface_distance_m) return false;
-      planning::PlannedGrasp g = GraspFromConfiguration(
+      if (sol.max_constraint_violation > 0.5 * aopt.max_surface_distance_m) return false;
+      PlannedGrasp g = GraspFromConfiguration(
           object, hand, pf, seed.theta, problem.WristPose(sol.z),
           problem.Joints(sol.z).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper()), &data);
-      g.quality = planning::ReportedQuality(object, g, qopt);
-      const planning::AcceptanceReport rep =
-          planning::CheckAcceptance(object, hand, g, aopt, &data);
-      planning::StoreAcceptanceMeasures(rep, &g);
+      g.quality = ReportedQuality(object, g, qopt);
+      const AcceptanceReport rep = CheckAcceptance(object, hand, g, aopt, &data);
+      StoreAcceptanceMeasures(rep, &g);
       if (rep.accepted) {
         out.accepted = true;
         out.final_J = g.quality.J;
@@ -630,7 +599,7 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
       objectives[i]->set_on_best(improved);
       const double merit = objectives[i]->Value(seed.theta);
       out.ik_max_residual_m = objectives[i]->first_ik_residual_m();
-      out.ik_reachable = out.ik_max_residual_m <= options.max_reach_error_m;
+      out.ik_reachable = out.ik_max_residual_m <= aopt.max_reach_error_m;
       order.emplace_back(merit, i);
     }
     std::stable_sort(order.begin(), order.end(),
@@ -667,9 +636,9 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // seed without one. Without a limit the result does not depend on the machine's speed.
   // Seeds whose screening rays all missed get uniform starts here too.
   const int num_seeds = static_cast<int>(seeds.size());
-  if (options.time_limit_ms > 0 && num_seeds > 0 &&
+  if (limits.time_limit_ms > 0 && num_seeds > 0 &&
       options.hand_search_evaluations + options.hand_improve_evaluations > 0) {
-    std::mt19937_64 rng(options.seed * 0xD1B54A32D192ED03ULL + 17);
+    std::mt19937_64 rng(request.seed * 0xD1B54A32D192ED03ULL + 17);
     std::normal_distribution<double> gauss(0.0, 1.0);
     for (long round = 0; hand_time_left() && budget.EvaluationsLeft(); ++round) {
       const int i = static_cast<int>(round % num_seeds);
@@ -712,10 +681,9 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
   // The reported quality is the quality library's full evaluation of the final contacts (with ε
   // and the hull volume), never a solver's internal value; acceptance is re-checked with it.
   if (best) {
-    best->quality = planning::ReportedQuality(object, *best, qopt);
-    const planning::AcceptanceReport rep =
-        planning::CheckAcceptance(object, hand, *best, aopt, &data);
-    planning::StoreAcceptanceMeasures(rep, &*best);
+    best->quality = ReportedQuality(object, *best, qopt);
+    const AcceptanceReport rep = CheckAcceptance(object, hand, *best, aopt, &data);
+    StoreAcceptanceMeasures(rep, &*best);
     if (!rep.accepted) {
       last_reason = "final check: " + rep.reason;
       best.reset();
@@ -727,15 +695,14 @@ SynthesisResult BestGrasp(const meshes::ObjectModel& object,
     result.plan.grasp = best;
     std::ostringstream msg;
     msg << taxonomy::GraspTypeName(best->type) << " grasp, J = " << best->quality.J;
-    return finish(planning::PlanStatus::kSuccess, msg.str());
+    return finish(PlanStatus::kSuccess, msg.str());
   }
   if (budget.time_hit)
-    return finish(planning::PlanStatus::kTimeLimit,
-                  "time limit reached before any grasp was accepted");
+    return finish(PlanStatus::kTimeLimit, "time limit reached before any grasp was accepted");
   if (!any_force_closure) {
-    return finish(planning::PlanStatus::kNoForceClosure, "no force-closure contact set found");
+    return finish(PlanStatus::kNoForceClosure, "no force-closure contact set found");
   }
-  return finish(planning::PlanStatus::kUnreachable, "no grasp passed acceptance: " + last_reason);
+  return finish(PlanStatus::kUnreachable, "no grasp passed acceptance: " + last_reason);
 }
 
 }  // namespace trigrasp::planning

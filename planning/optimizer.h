@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// Optimisation-based grasp synthesis (issue 6): BestGrasp(object, hand, options).
+/// The optimising planner, `trigrasp plan --planner optimize`: PlanOptimize(request, options).
 ///
 /// Per taxonomy seed (grasp type × preform variant of the object's virtual primitive):
 ///  1. screening — J_normalized at the preform's central θ and at a few uniform samples;
 ///  2. NLopt stage — the best seeds maximise J_normalized over θ (contacts by ray casting,
 ///     quality::RayShoot), derivative-free (BOBYQA by default) or SLSQP with gradients;
-///  3. hand stage — the random planner's IK realisation (planning::RealizeGrasp) and the shared
+///  3. hand stage — the random planner's IK realisation (RealizeGrasp) and the shared
 ///     acceptance check at θ*; when θ* is not accepted (common on small or round objects: the
 ///     contact-only optimum spreads the contacts beyond what the fingers span) a hand-aware θ
 ///     search, BOBYQA on the realised merit (J_normalized when accepted, else a penalty that
@@ -16,55 +16,36 @@
 ///     — and then the margin NLP maximises t = s/d under the same rows
 ///     (opt/margin_nlp.h, opt/internal/hand_margin_problem.h);
 ///  4. the reported grasp's quality is recomputed from its final contacts with
-///     quality::EvaluateGraspQuality, and the grasp must pass planning::CheckAcceptance.
+///     quality::EvaluateGraspQuality, and the grasp must pass CheckAcceptance.
 
-#include <cstdint>
-#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "kinematics/hand_model.h"
-#include "meshes/object_model.h"
 #include "opt/ipopt_backend.h"
 #include "opt/nlopt_backend.h"
-#include "planning/acceptance.h"
-#include "planning/virtual_primitive.h"
+#include "planning/plan_request.h"
+#include "planning/plan_result.h"
 #include "taxonomy/grasp_type.h"
 
 namespace trigrasp::planning {
 
-/// Options of BestGrasp. Defaults are the ones the issue-6 targets were measured with.
-struct SynthesisOptions {
-  // ---- Quality (contract §2-3) ----
-  double friction = 0.5;  ///< Coulomb μ ≥ 0.
-  int cone_edges = 8;     ///< Linearised cone edges m ≥ 3.
-  // ---- Request ----
-  /// Grasp types to try; empty = all the taxonomy allows for the object's primitive. A type the
-  /// primitive does not allow makes the plan `unreachable` (it is a valid request, not an error).
-  std::vector<taxonomy::GraspType> grasp_types;
-  /// Wall-clock budget [ms], 0 = no limit. The θ stage uses at most half of it; no new work
-  /// starts once it is used up, and Ipopt checks it every iteration.
-  double time_limit_ms = 0;
-  /// Budget of quality evaluations (ray-shooting calls, including the hand stage's); 0 =
-  /// unlimited. The θ stage uses at most half of it.
-  long max_evaluations = 0;
-  std::uint64_t seed = 1;  ///< Random stream (multi-starts); same seed, same answer.
-  /// The object rests on the plane z = min z of its bounds; the hand may not go below it.
-  bool table = false;
-  // ---- Acceptance (issue 6) ----
-  double max_reach_error_m = 1e-3;       ///< Pads within this of their contacts.
-  double max_surface_distance_m = 5e-4;  ///< Contacts within this of the surface.
-  double max_penetration_m = 1e-3;       ///< No link deeper than this in the object.
+/// The optimiser's own knobs (the common settings are in the PlanRequest). The time and
+/// evaluation budgets of the request are split: the θ stage uses at most half of each, the hand
+/// stage the rest; no new work starts once the time is up, and Ipopt checks it every iteration.
+/// With a time limit the hand stage keeps searching from new starts until it is used up.
+struct OptimizerOptions {
   // ---- Stages ----
   bool run_nlopt_stage = true;  ///< Off: the screened θ go to the hand stage directly.
   /// Ipopt feasibility restoration when the IK realisation fails acceptance: the configuration
   /// nearest the (normal-matched) IK solution that meets reach (pads on the surface), facing,
   /// collision and table rows. Off by default: on the benchmark objects it never turned a
-  /// rejected seed into the returned grasp, and cost 5-10x the query time (issue-6 note).
+  /// rejected seed into the returned grasp, and cost 5-10x the query time. Its rows use the
+  /// point-with-friction cone (request.quality.model must be kPointWithFriction).
   bool run_ipopt_stage = false;
-  /// Then the Ipopt margin NLP (gauge form) from the feasible point. Off by default: measured on
-  /// the primitives it did not raise J from the feasible point within 25 iterations (see the
-  /// issue-6 note); the grasp it returns is used only when it is accepted and better.
+  /// Then the Ipopt margin NLP (gauge form) from the feasible point. Off by default: on the
+  /// primitives it did not raise J from the feasible point within 25 iterations; the grasp it
+  /// returns is used only when it is accepted and better.
   bool run_ipopt_margin = false;
   opt::NloptAlgorithm nlopt_algorithm = opt::NloptAlgorithm::kBobyqa;
   int screening_samples = 3;            ///< Uniform θ samples per seed besides the central θ.
@@ -81,11 +62,9 @@ struct SynthesisOptions {
   /// BOBYQA's initial step of the hand-aware search, fraction of each parameter's range.
   double hand_search_step_fraction = 0.1;
   int ipopt_max_iterations = 25;  ///< Ipopt max_iter per solve.
-  /// Collision allowance δ of the Ipopt rows (below max_penetration_m to leave a margin).
+  /// Collision allowance δ of the Ipopt rows (below acceptance.max_penetration_m to leave a
+  /// margin).
   double ipopt_penetration_allowance_m = 5e-4;
-  /// Called (on the calling thread) each time the best accepted grasp improves: the anytime
-  /// trace the benchmarks use for time-to-quality figures. Empty = not called.
-  std::function<void(const planning::PlanProgress&)> on_improvement;
   /// Checks every field; on failure writes "field: problem" into *error.
   bool IsValid(std::string* error) const;
 };
@@ -111,7 +90,7 @@ struct SeedOutcome {
 };
 
 /// Summary counters (Ceres-style).
-struct SynthesisSummary {
+struct OptimizerSummary {
   double time_ms = 0;
   double nlopt_stage_ms = 0;     ///< Screening + NLopt.
   double hand_stage_ms = 0;      ///< IK + Ipopt + acceptance.
@@ -128,14 +107,14 @@ struct SynthesisSummary {
   std::string BriefReport() const;
 };
 
-/// Result of BestGrasp.
-struct SynthesisResult {
-  planning::PlanResult plan;       ///< Status, best grasp, contract §7 stats.
+/// Result of PlanOptimize: the PlanResult every planner returns, with the optimiser's details.
+struct OptimizerResult {
+  PlanResult plan;                 ///< Status, best grasp, contract §7 stats.
   std::vector<SeedOutcome> seeds;  ///< Every seed screened, in screening order.
-  SynthesisSummary summary;
+  OptimizerSummary summary;
   std::vector<opt::NloptBackendDetails> nlopt_details;  ///< Every NLopt run, in order.
   std::vector<opt::IpoptBackendDetails> ipopt_details;  ///< Every Ipopt solve, in order.
-  [[nodiscard]] bool is_success() const { return plan.status == planning::PlanStatus::kSuccess; }
+  [[nodiscard]] bool is_success() const { return plan.status == PlanStatus::kSuccess; }
   /// Raw return codes of a backend: get_backend_details<opt::IpoptBackend>() or
   /// <opt::NloptBackend>().
   template <typename Backend>
@@ -143,29 +122,22 @@ struct SynthesisResult {
 };
 
 template <>
-inline const auto& SynthesisResult::get_backend_details<opt::IpoptBackend>() const {
+inline const auto& OptimizerResult::get_backend_details<opt::IpoptBackend>() const {
   return ipopt_details;
 }
 template <>
-inline const auto& SynthesisResult::get_backend_details<opt::NloptBackend>() const {
+inline const auto& OptimizerResult::get_backend_details<opt::NloptBackend>() const {
   return nlopt_details;
 }
 
-/// @brief The best grasp of `object` for `hand` (issue 6).
+/// @brief Plans `request` with the optimiser.
 ///
 /// Thread-safe: no shared mutable state (Ipopt solves are serialised by opt::IpoptBackend because
 /// MUMPS is not re-entrant; answers do not depend on the interleaving). Deterministic per seed
 /// when the time limit does not bind.
-/// @throws std::invalid_argument naming the field when options are invalid.
-SynthesisResult BestGrasp(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
-                          const SynthesisOptions& options);
-
-/// @brief The same with the object's virtual primitive given (object frame; e.g.
-/// planning::VirtualPrimitive(object), computed once per object): the fit is a property of the
-/// object, not of the query, so callers planning an object several times (or already holding
-/// its fit, like `trigrasp plan`) pass it here, as they do to planning::PlanRandom.
-SynthesisResult BestGrasp(const meshes::ObjectModel& object,
-                          const meshes::Primitive& virtual_primitive,
-                          const kinematics::HandModel& hand, const SynthesisOptions& options);
+/// @throws std::invalid_argument naming the field when the request (PlanRequest::IsValid) is
+///   invalid, or "optimizer: <field>: ..." for bad options, more than 64 cone edges, or the Ipopt
+///   stage with a contact model other than point with friction.
+OptimizerResult PlanOptimize(const PlanRequest& request, const OptimizerOptions& options = {});
 
 }  // namespace trigrasp::planning

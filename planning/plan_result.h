@@ -42,8 +42,7 @@ struct PlannedGrasp {
 };
 
 /// One point of a planner's anytime trace: the best accepted grasp so far (both planners report
-/// it through their options' `on_improvement`; the benchmarks build time-to-quality figures
-/// from it).
+/// it through PlanRequest::on_progress; the benchmarks build time-to-quality figures from it).
 struct PlanProgress {
   double time_ms = 0;    ///< Since the plan started.
   long evaluations = 0;  ///< Quality evaluations so far.

@@ -41,51 +41,47 @@ bool RandomPlannerOptions::IsValid(std::string* error) const {
   if (!std::isfinite(j_threshold) || j_threshold < 0) {
     return fail("j_threshold must be finite and >= 0");
   }
-  if (!(time_limit_ms >= 0 && std::isfinite(time_limit_ms))) {
-    return fail("time_limit_ms must be finite and >= 0");
-  }
-  if (max_evaluations < 0) return fail("max_evaluations must be >= 0");
   std::string sub;
-  if (!quality.IsValid(&sub)) return fail("quality." + sub);
-  if (!acceptance.IsValid(&sub)) return fail("acceptance." + sub);
   if (!ik.IsValid(&sub)) return fail("ik." + sub);
   if (!preform.IsValid(&sub)) return fail("preform." + sub);
   return true;
 }
 
-PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive& virtual_primitive,
-                      const kinematics::HandModel& hand, const RandomPlannerOptions& options) {
+PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& options) {
   const Clock::time_point start = Clock::now();
   std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("random planner options: " + error);
+  if (!request.IsValid(&error)) throw std::invalid_argument(error);
+  if (!options.IsValid(&error)) throw std::invalid_argument("random planner: " + error);
+  const meshes::ObjectModel& object = *request.object;
+  const kinematics::HandModel& hand = *request.hand;
+  const Budget& budget = request.budget;
 
   // Step 1 happened outside (the virtual primitive); the taxonomy gives the types (Table 2).
-  const std::vector<taxonomy::GraspType> types =
-      options.grasp_types.empty() ? taxonomy::AllowedGraspTypes(virtual_primitive.shape)
-                                  : options.grasp_types;
+  const std::vector<taxonomy::GraspType> types = request.GraspTypesToTry();
   const taxonomy::HandLayout layout = taxonomy::ComputeHandLayout(hand);
   std::vector<std::vector<taxonomy::Preform>> preforms;
   for (taxonomy::GraspType type : types) {
-    preforms.push_back(taxonomy::MakePreforms(virtual_primitive, {type}, layout, options.preform));
+    preforms.push_back(
+        taxonomy::MakePreforms(request.virtual_primitive, {type}, layout, options.preform));
   }
 
-  std::mt19937_64 rng(options.seed);
+  std::mt19937_64 rng(request.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   kinematics::HandData data(hand);
   quality::RayShootingWorkspace workspace(taxonomy::kMaxPreformContacts,
-                                          std::max(options.quality.cone_edges, 3));
+                                          std::max(request.quality.cone_edges, 3));
   quality::WrenchFrame frame;
   frame.center = object.center();
   frame.torque_scale = object.torque_scale();
   RealizeOptions realize;
   realize.ik = options.ik;
-  AcceptanceOptions search_acceptance = options.acceptance;
+  AcceptanceOptions search_acceptance = request.acceptance;
   search_acceptance.exact_penetration = false;  // exact measures of the final grasp only
 
   PlanResult result;
-  if (std::string why; TooSmallForAcceptance(object, options.acceptance, &why)) {
+  if (std::string why; TooSmallForAcceptance(object, request.acceptance, &why)) {
     result.status = PlanStatus::kUnreachable;
     result.message = why;
     result.stats.time_ms = ElapsedMs(start);
@@ -100,12 +96,11 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
   double best_accepted_jn = -std::numeric_limits<double>::infinity();
 
   auto budget_left = [&]() {
-    if (options.time_limit_ms > 0 && ElapsedMs(start) >= options.time_limit_ms) {
+    if (budget.time_limit_ms > 0 && ElapsedMs(start) >= budget.time_limit_ms) {
       time_out = true;
       return false;
     }
-    return options.max_evaluations == 0 ||
-           result.stats.quality_evaluations < options.max_evaluations;
+    return budget.max_evaluations == 0 || result.stats.quality_evaluations < budget.max_evaluations;
   };
 
   taxonomy::PreformContacts contacts;
@@ -142,7 +137,7 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
           // Step 4: force closure and J by ray shooting.
           for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
           const quality::RayShootingResult rs =
-              quality::RayShoot(qc.data(), contacts.count, options.quality, frame, &workspace);
+              quality::RayShoot(qc.data(), contacts.count, request.quality, frame, &workspace);
           ++result.stats.quality_evaluations;
           if (!rs.force_closure) {
             score = rs.J_normalized - 2.0;
@@ -162,8 +157,8 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
             StoreAcceptanceMeasures(report, &g);
             if (report.accepted) {
               score = rs.J_normalized;
-              if (options.on_improvement && (!fallback || rs.J_normalized > best_accepted_jn)) {
-                options.on_improvement(
+              if (request.on_progress && (!fallback || rs.J_normalized > best_accepted_jn)) {
+                request.on_progress(
                     PlanProgress{ElapsedMs(start), result.stats.quality_evaluations, rs.J});
               }
               best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
@@ -192,7 +187,7 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
   if (!found && fallback) found = std::move(fallback);
   if (found) {
     // The reported quality: the full evaluation (with epsilon, volume) of the final contacts.
-    found->quality = ReportedQuality(object, *found, options.quality);
+    found->quality = ReportedQuality(object, *found, request.quality);
     // The loop's check bounds penetrations within the limit only; report the exact measures.
     AcceptanceOptions exact = search_acceptance;
     exact.exact_penetration = true;
@@ -205,7 +200,7 @@ PlanResult PlanRandom(const meshes::ObjectModel& object, const meshes::Primitive
   } else if (time_out) {
     result.status = PlanStatus::kTimeLimit;
     result.message =
-        Format("time limit of %.0f ms reached before a grasp was accepted", options.time_limit_ms);
+        Format("time limit of %.0f ms reached before a grasp was accepted", budget.time_limit_ms);
   } else if (any_force_closure) {
     result.status = PlanStatus::kUnreachable;
     result.message =

@@ -17,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "json/output.h"
@@ -27,10 +28,8 @@
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
-#include "meshes/primitive_fit.h"
-#include "planning/acceptance.h"
-#include "planning/optimizer.h"
-#include "planning/random_planner.h"
+#include "planning/plan_request.h"
+#include "planning/planner.h"
 #include "quality/grasp_quality.h"
 #include "taxonomy/grasp_type.h"
 
@@ -149,10 +148,11 @@ py::dict JointValues(const kinematics::HandModel& hand, const Eigen::VectorXd& q
 
 /// A plan: the library result, the contract §7 JSON, and the object and hand it refers to.
 struct Plan {
-  planning::PlanResult result;
-  json j;
+  Plan(meshes::ObjectModel o, kinematics::HandModel h) : object(std::move(o)), hand(std::move(h)) {}
   meshes::ObjectModel object;
   kinematics::HandModel hand;
+  planning::PlanResult result;
+  json j;
 };
 
 /// The planned grasp of a Plan, viewed through it (keeps the Plan alive).
@@ -167,52 +167,37 @@ meshes::ObjectModel ObjectFrom(const py::object& o) {
   return meshes::LoadObject(o.cast<std::string>());
 }
 
+// None, "name", "a,b" or ["a", "b"] -> grasp types; the field named as this module names it.
 std::vector<taxonomy::GraspType> GraspTypesFrom(const py::object& o) {
-  std::vector<std::string> names;
   if (o.is_none()) return {};
+  std::string names;
   if (py::isinstance<py::str>(o)) {
-    std::string text = o.cast<std::string>();
-    size_t start = 0;
-    while (start <= text.size()) {
-      size_t comma = text.find(',', start);
-      if (comma == std::string::npos) comma = text.size();
-      names.push_back(text.substr(start, comma - start));
-      start = comma + 1;
-    }
+    names = o.cast<std::string>();
   } else {
-    names = o.cast<std::vector<std::string>>();
-  }
-  std::vector<taxonomy::GraspType> types;
-  for (const std::string& name : names) {
-    auto t = taxonomy::ParseGraspType(name);
-    if (!t) {
-      throw std::invalid_argument("grasp_type: unknown grasp type '" + name +
-                                  "' (pinch, thumb_supported_pinch, spherical, "
-                                  "palm_supported_pinch)");
+    for (const std::string& name : o.cast<std::vector<std::string>>()) {
+      names += (names.empty() ? "" : ",") + name;
     }
-    types.push_back(*t);
   }
-  return types;
+  try {
+    return taxonomy::ParseGraspTypeList(names);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("grasp_type: ") + e.what());
+  }
 }
 
-// Mirrors `trigrasp plan` (cli/plan_command.cc): same checks, settings block and JSON writer.
+// `trigrasp plan` from Python: the same request, planner options and JSON writer.
 std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::object& hand_arg,
                                     const std::string& planner, const py::object& grasp_type,
                                     double friction, int cone_edges, double time_limit_ms,
                                     long max_evaluations, std::uint64_t seed, bool table,
                                     int trials, int rounds, double perturbation,
                                     double j_threshold) {
-  if (planner != "random" && planner != "optimize") {
-    throw std::invalid_argument("planner: unknown planner '" + planner + "' (optimize, random)");
-  }
-  if (!(friction >= 0 && std::isfinite(friction))) {
-    throw std::invalid_argument("friction: must be a finite number >= 0");
-  }
-  if (cone_edges < 3) throw std::invalid_argument("cone_edges: must be >= 3");
-  if (!(time_limit_ms >= 0 && std::isfinite(time_limit_ms))) {
-    throw std::invalid_argument("time_limit_ms: must be >= 0 (0 = no limit)");
-  }
-  if (max_evaluations < 0) throw std::invalid_argument("max_evaluations: must be >= 0");
+  planning::PlannerOptions options;
+  options.planner = planning::PlannerKindFromName(planner);
+  options.random.trials_per_type = trials;
+  options.random.max_rounds = rounds;
+  options.random.perturbation = perturbation;
+  options.random.j_threshold = j_threshold;
   const std::vector<taxonomy::GraspType> types = GraspTypesFrom(grasp_type);
   meshes::ObjectModel object = ObjectFrom(object_arg);
   std::string hand_name;
@@ -224,85 +209,20 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
     hand_name = hand_arg.cast<std::string>();
     hand.emplace(kinematics::LoadHand(hand_name));
   }
-  meshes::Primitive primitive;
-  double fit_score = 1.0;
-  if (object.analytic()) {
-    primitive = *object.analytic();
-  } else {
-    const meshes::FitResult fit = meshes::FitPrimitive(object);
-    primitive = fit.best;
-    fit_score = fit.fit_score;
-  }
-  for (taxonomy::GraspType t : types) {
-    if (!taxonomy::IsAllowed(t, primitive.shape)) {
-      throw std::invalid_argument("grasp_type: " + std::string(taxonomy::GraspTypeName(t)) +
-                                  " is not allowed for the object's primitive (" +
-                                  meshes::PrimitiveName(primitive.shape) + ", paper Table 2)");
-    }
-  }
-  const double z_table = object.bounds().min().z();
-  const std::vector<taxonomy::GraspType> tried =
-      types.empty() ? taxonomy::AllowedGraspTypes(primitive.shape) : types;
-  json settings = {{"friction", friction},
-                   {"cone_edges", cone_edges},
-                   {"seed", seed},
-                   {"time_limit_ms", time_limit_ms > 0 ? json(time_limit_ms) : json(nullptr)},
-                   {"max_evaluations", max_evaluations > 0 ? json(max_evaluations) : json(nullptr)},
-                   {"table", table},
-                   {"grasp_types", json::array()}};
-  for (taxonomy::GraspType t : tried) {
-    settings["grasp_types"].push_back(std::string(taxonomy::GraspTypeName(t)));
-  }
-  if (table) settings["z_table"] = z_table;
-
-  planning::PlanResult result;
+  auto plan = std::make_shared<Plan>(std::move(object), std::move(*hand));
+  planning::PlanRequest request = planning::MakePlanRequest(plan->object, plan->hand, types);
+  request.quality.friction = friction;
+  request.quality.cone_edges = cone_edges;
+  request.acceptance.table = table;
+  request.budget.time_limit_ms = time_limit_ms;
+  request.budget.max_evaluations = max_evaluations;
+  request.seed = seed;
   {
     py::gil_scoped_release release;  // planning is pure C++; let other Python threads run
-    if (planner == "random") {
-      planning::RandomPlannerOptions o;
-      o.grasp_types = types;
-      o.trials_per_type = trials;
-      o.max_rounds = rounds;
-      o.perturbation = perturbation;
-      o.j_threshold = j_threshold;
-      o.time_limit_ms = time_limit_ms;
-      o.max_evaluations = max_evaluations;
-      o.seed = seed;
-      o.quality.friction = friction;
-      o.quality.cone_edges = cone_edges;
-      o.acceptance.table = table;
-      o.acceptance.z_table = z_table;
-      std::string error;
-      if (!o.IsValid(&error)) throw std::invalid_argument("planner random: " + error);
-      settings["trials_per_type"] = o.trials_per_type;
-      settings["max_rounds"] = o.max_rounds;
-      settings["perturbation"] = o.perturbation;
-      settings["j_threshold"] = o.j_threshold;
-      result = planning::PlanRandom(object, primitive, *hand, o);
-    } else {
-      planning::SynthesisOptions o;
-      o.friction = friction;
-      o.cone_edges = cone_edges;
-      o.grasp_types = types;
-      o.time_limit_ms = time_limit_ms;
-      o.max_evaluations = max_evaluations;
-      o.seed = seed;
-      o.table = table;
-      std::string error;
-      if (!o.IsValid(&error)) throw std::invalid_argument("planner optimize: " + error);
-      settings["nlopt_algorithm"] = std::string(opt::NloptAlgorithmName(o.nlopt_algorithm));
-      settings["ipopt_stage"] = o.run_ipopt_stage;
-      result = planning::BestGrasp(object, primitive, *hand, o).plan;
-    }
+    plan->result = planning::Plan(request, options);
   }
-  trigrasp::json::PlanJsonContext context;
-  context.hand_name = hand_name;
-  context.planner = planner;
-  context.settings = settings;
-  context.primitive = primitive;
-  context.fit_score = fit_score;
-  json j = trigrasp::json::PlanResultToJson(result, object, *hand, context);
-  return std::make_shared<const Plan>(Plan{std::move(result), std::move(j), object, *hand});
+  plan->j = trigrasp::json::PlanToJson(request, options, plan->result, hand_name);
+  return plan;
 }
 
 Points ContactRows(const planning::PlannedGrasp& g, bool normals) {

@@ -1,6 +1,8 @@
 #include "taxonomy/grasp_type.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <variant>
 
@@ -32,6 +34,27 @@ std::optional<GraspType> ParseGraspType(std::string_view name) {
     if (GraspTypeName(type) == name) return type;
   }
   return std::nullopt;
+}
+
+std::vector<GraspType> ParseGraspTypeList(std::string_view names) {
+  std::vector<GraspType> types;
+  std::size_t start = 0;
+  while (start < names.size()) {
+    std::size_t comma = names.find(',', start);
+    if (comma == std::string_view::npos) comma = names.size();
+    const std::string_view name = names.substr(start, comma - start);
+    const std::optional<GraspType> type = ParseGraspType(name);
+    if (!type) {
+      std::string known;
+      for (GraspType t : AllGraspTypes()) {
+        known += (known.empty() ? "" : ", ") + std::string(GraspTypeName(t));
+      }
+      throw std::invalid_argument("unknown grasp type '" + std::string(name) + "' (" + known + ")");
+    }
+    types.push_back(*type);
+    start = comma + 1;
+  }
+  return types;
 }
 
 std::vector<GraspType> AllowedGraspTypes(const meshes::Shape& shape) {

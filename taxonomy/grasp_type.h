@@ -32,6 +32,12 @@ std::string_view GraspTypeName(GraspType type);
 /// boundary (command line, JSON, Python).
 std::optional<GraspType> ParseGraspType(std::string_view name);
 
+/// @brief The grasp types of a comma-separated list of names, in order ("" gives none; a
+/// trailing comma is ignored, an empty name between two commas is unknown).
+/// @throws std::invalid_argument "unknown grasp type 'NAME' (pinch, thumb_supported_pinch,
+///   spherical, palm_supported_pinch)" for a name ParseGraspType does not know.
+std::vector<GraspType> ParseGraspTypeList(std::string_view names);
+
 /// @brief Table 2 of the paper: the grasp types allowed for a primitive shape, most preferred
 /// first.
 ///

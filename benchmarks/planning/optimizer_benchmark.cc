@@ -1,7 +1,7 @@
-// Issue-6 targets: the optimiser (planning::BestGrasp) against the paper's random planner on the
+// The optimiser (planning::PlanOptimize) against the paper's random planner on the
 // four primitives, the cup, the flask and the 24 bundled YCB scans; barrett8, μ = 0.5, one thread.
 //
-//   optimizer_benchmark                      Google Benchmark timings of BestGrasp per object
+//   optimizer_benchmark                      Google Benchmark timings of PlanOptimize per object
 //   optimizer_benchmark --table [--filter S] the comparison table (markdown) instead:
 //     per object: optimiser status, time, J; the random planner with the same wall time (it keeps
 //     sampling until the time is up, j_threshold = 1e9) and the random planner run to its own end
@@ -22,6 +22,7 @@
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "planning/optimizer.h"
+#include "planning/plan_request.h"
 #include "planning/random_planner.h"
 
 namespace {
@@ -62,19 +63,18 @@ double Ms(std::chrono::steady_clock::time_point t0) {
 }
 
 // Non-inlined wrapper so the optimiser cannot drop the call.
-__attribute__((noinline)) planning::SynthesisResult Plan(const meshes::ObjectModel& o,
-                                                         const meshes::Primitive& prim) {
-  return planning::BestGrasp(o, prim, Hand(), planning::SynthesisOptions{});
+__attribute__((noinline)) planning::OptimizerResult Plan(const planning::PlanRequest& request) {
+  return planning::PlanOptimize(request);
 }
 
-void BM_BestGrasp(benchmark::State& state, const std::string& spec) {
+void BM_PlanOptimize(benchmark::State& state, const std::string& spec) {
   const meshes::ObjectModel object = meshes::LoadObject(spec);
   // The fit is a property of the object (computed once, as a caller planning it would).
-  const meshes::Primitive prim = planning::VirtualPrimitive(object);
+  const planning::PlanRequest request = planning::MakePlanRequest(object, Hand());
   double J = 0;
   int accepted = 0;
   for (auto _ : state) {
-    const planning::SynthesisResult r = Plan(object, prim);
+    const planning::OptimizerResult r = Plan(request);
     accepted = r.is_success();
     J = r.plan.grasp ? r.plan.grasp->quality.J : -1;
     benchmark::DoNotOptimize(J);
@@ -108,12 +108,12 @@ double TimeToReach(const std::vector<planning::PlanProgress>& trace, double J) {
   return INFINITY;
 }
 
-// The comparison table. Time per query is BestGrasp with the object's virtual primitive given
-// (the fit is a property of the object and is timed separately, as for PlanRandom). Speed-ups are
-// times to reach the random planner's final J, from both planners' anytime traces
-// (on_improvement): (a) against the random planner with its defaults (it stops at its first
+// The comparison table. Time per query is PlanOptimize of a request whose virtual primitive is
+// already fitted (the fit is a property of the object and is timed separately, as for PlanRandom).
+// Speed-ups are times to reach the random planner's final J, from both planners' anytime traces
+// (on_progress): (a) against the random planner with its defaults (it stops at its first
 // accepted grasp with J ≥ 0.1), (b) both planners given the same fixed budget (kRandomBudgetMs;
-// random with j_threshold = 1e9 so it keeps sampling, the optimiser with time_limit_ms so it
+// random with j_threshold = 1e9 so it keeps sampling, the optimiser with a time limit so it
 // keeps searching): random's final J is reached at the time of its last improvement, the
 // optimiser's time to it is read off its own trace. 0 = the optimiser never reaches that J.
 int Table(const std::string& filter) {
@@ -129,14 +129,14 @@ int Table(const std::string& filter) {
     if (!filter.empty() && spec.find(filter) == std::string::npos) continue;
     const meshes::ObjectModel object = meshes::LoadObject(spec);
     auto t0 = std::chrono::steady_clock::now();
-    const meshes::Primitive prim = planning::VirtualPrimitive(object);
+    const planning::PlanRequest request = planning::MakePlanRequest(object, Hand());
     const double t_fit = Ms(t0);
     std::vector<planning::PlanProgress> opt_trace;
-    planning::SynthesisOptions oo;
-    oo.on_improvement = [&](const planning::PlanProgress& p) { opt_trace.push_back(p); };
+    planning::PlanRequest oo = request;
+    oo.on_progress = [&](const planning::PlanProgress& p) { opt_trace.push_back(p); };
     t0 = std::chrono::steady_clock::now();
     const double cpu0 = ThreadCpuMs();
-    const planning::SynthesisResult r = planning::BestGrasp(object, prim, Hand(), oo);
+    const planning::OptimizerResult r = planning::PlanOptimize(oo);
     const double t_opt = Ms(t0);
     const double cpu_opt = ThreadCpuMs() - cpu0;
     cpu_times.push_back(cpu_opt);
@@ -146,18 +146,18 @@ int Table(const std::string& filter) {
     (is_ycb ? ycb_n : prim_n)++;
     if (r.is_success()) (is_ycb ? ycb_ok : prim_ok)++;
     // Random planner, same wall time, keeps the best accepted grasp until the time is up.
+    planning::PlanRequest same_time = request;
+    same_time.budget.time_limit_ms = t_opt;
     planning::RandomPlannerOptions ro;
-    ro.time_limit_ms = t_opt;
     ro.j_threshold = 1e9;  // never "good enough": keep sampling until the time is up
     ro.max_rounds = 1000000;
-    const planning::PlanResult same = planning::PlanRandom(object, prim, Hand(), ro);
+    const planning::PlanResult same = planning::PlanRandom(same_time, ro);
     const double J_same = same.grasp ? same.grasp->quality.J : 0.0;
     const double ratio = J_same > 0 ? J_opt / J_same : (J_opt > 0 ? INFINITY : NAN);
     if (!std::isnan(ratio)) ratios.push_back(ratio);
     // (a) Random planner to its own end (defaults).
-    planning::RandomPlannerOptions rd;
     t0 = std::chrono::steady_clock::now();
-    const planning::PlanResult own = planning::PlanRandom(object, prim, Hand(), rd);
+    const planning::PlanResult own = planning::PlanRandom(request);
     const double t_rand = Ms(t0);
     const double J_own = own.grasp ? own.grasp->quality.J : 0.0;
     const double t_opt_a = own.grasp ? TimeToReach(opt_trace, J_own) : INFINITY;
@@ -165,18 +165,18 @@ int Table(const std::string& filter) {
     if (own.grasp) speedups_a.push_back(speedup_a);
     // (b) Random planner with a fixed budget, anytime trace.
     std::vector<planning::PlanProgress> rand_trace;
-    planning::RandomPlannerOptions rb = ro;
-    rb.time_limit_ms = kRandomBudgetMs;
-    rb.on_improvement = [&](const planning::PlanProgress& p) { rand_trace.push_back(p); };
-    planning::PlanRandom(object, prim, Hand(), rb);
+    planning::PlanRequest rb = request;
+    rb.budget.time_limit_ms = kRandomBudgetMs;
+    rb.on_progress = [&](const planning::PlanProgress& p) { rand_trace.push_back(p); };
+    planning::PlanRandom(rb, ro);
     const double J_b = rand_trace.empty() ? 0.0 : rand_trace.back().J;
     const double t_rand_b = rand_trace.empty() ? INFINITY : rand_trace.back().time_ms;
     // The optimiser with the same budget (it then keeps searching until the time is up).
     std::vector<planning::PlanProgress> opt_trace_b;
-    planning::SynthesisOptions ob;
-    ob.time_limit_ms = kRandomBudgetMs;
-    ob.on_improvement = [&](const planning::PlanProgress& p) { opt_trace_b.push_back(p); };
-    const planning::SynthesisResult rb_opt = planning::BestGrasp(object, prim, Hand(), ob);
+    planning::PlanRequest ob = request;
+    ob.budget.time_limit_ms = kRandomBudgetMs;
+    ob.on_progress = [&](const planning::PlanProgress& p) { opt_trace_b.push_back(p); };
+    const planning::OptimizerResult rb_opt = planning::PlanOptimize(ob);
     const double J_opt_b = rb_opt.plan.grasp ? rb_opt.plan.grasp->quality.J : 0.0;
 
     const double t_opt_b = rand_trace.empty() ? INFINITY : TimeToReach(opt_trace_b, J_b);
@@ -214,12 +214,13 @@ int CompareNlopt(const std::string& filter) {
   for (const std::string& spec : Objects()) {
     if (!filter.empty() && spec.find(filter) == std::string::npos) continue;
     const meshes::ObjectModel object = meshes::LoadObject(spec);
+    const planning::PlanRequest request = planning::MakePlanRequest(object, Hand());
     for (int a = 0; a < 4; ++a) {
-      planning::SynthesisOptions o;
+      planning::OptimizerOptions o;
       o.nlopt_algorithm = algorithms[a];
       o.run_ipopt_stage = false;
       o.hand_stage_seeds = 1;
-      const planning::SynthesisResult r = planning::BestGrasp(object, Hand(), o);
+      const planning::OptimizerResult r = planning::PlanOptimize(request, o);
       double best = -2, screened = -2;
       for (const planning::SeedOutcome& s : r.seeds) {
         best = std::max(best, s.nlopt_J_normalized);
@@ -254,7 +255,8 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--compare-nlopt") == 0) return CompareNlopt(filter);
   }
   for (const std::string& spec : Objects()) {
-    benchmark::RegisterBenchmark(("BM_BestGrasp/" + ShortName(spec)).c_str(), BM_BestGrasp, spec)
+    benchmark::RegisterBenchmark(("BM_PlanOptimize/" + ShortName(spec)).c_str(), BM_PlanOptimize,
+                                 spec)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(3)
         ->UseRealTime();

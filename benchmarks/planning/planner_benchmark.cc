@@ -1,4 +1,4 @@
-// planner_benchmark: the optimiser (planning::BestGrasp) against the paper's random re-sampling
+// planner_benchmark: the optimiser (planning::PlanOptimize) against the paper's random re-sampling
 // (planning::PlanRandom) on primitives, procedural objects and the bundled YCB scans, at equal
 // time budgets and at equal numbers of quality evaluations, with every accepted grasp replayed
 // in MuJoCo (physics/). Writes runs.csv, summary.md and gnuplot data files into the
@@ -25,9 +25,8 @@
 #include "meshes/object_model.h"
 #include "physics/grasp_validation.h"
 #include "physics/physics_object.h"
-#include "planning/acceptance.h"
-#include "planning/optimizer.h"
-#include "planning/random_planner.h"
+#include "planning/plan_request.h"
+#include "planning/planner.h"
 
 namespace trigrasp::benchmarks {
 namespace {
@@ -151,32 +150,23 @@ struct PlanWithGrasp {
   std::optional<planning::PlannedGrasp> grasp;
 };
 
-PlanWithGrasp Plan(const std::string& planner, const meshes::ObjectModel& object,
-                   const meshes::Primitive& vp, const kinematics::HandModel& hand, double time_ms,
+PlanWithGrasp Plan(const std::string& planner, const planning::PlanRequest& base, double time_ms,
                    long evaluations, int seed,
                    std::vector<planning::PlanProgress>* trace = nullptr) {
-  auto record = [trace](const planning::PlanProgress& p) {
+  planning::PlanRequest request = base;
+  request.budget.time_limit_ms = time_ms;
+  request.budget.max_evaluations = evaluations;
+  request.seed = static_cast<std::uint64_t>(seed);
+  request.on_progress = [trace](const planning::PlanProgress& p) {
     if (trace != nullptr) trace->push_back(p);
   };
+  planning::PlannerOptions options;
+  options.planner = planning::PlannerKindFromName(planner);
+  options.random.max_rounds = 1000000;
+  // Equal budgets: the random planner keeps sampling instead of stopping at J >= 0.1.
+  options.random.j_threshold = 1e9;
   PlanWithGrasp out;
-  planning::PlanResult result;
-  if (planner == "optimize") {
-    planning::SynthesisOptions o;
-    o.time_limit_ms = time_ms;
-    o.max_evaluations = evaluations;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.on_improvement = record;
-    result = planning::BestGrasp(object, vp, hand, o).plan;
-  } else {
-    planning::RandomPlannerOptions o;
-    o.time_limit_ms = time_ms;
-    o.max_evaluations = evaluations;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.max_rounds = 1000000;
-    o.j_threshold = 1e9;  // equal budgets: it keeps sampling instead of stopping at J >= 0.1
-    o.on_improvement = record;
-    result = planning::PlanRandom(object, vp, hand, o);
-  }
+  const planning::PlanResult result = planning::Plan(request, options);
   Run& r = out.run;
   r.planner = planner;
   r.seed = seed;
@@ -253,7 +243,7 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
     << ", held if the object moves < 2 cm and turns < 15°). Wall time " << Num(wall_s, 3)
     << " s.\n\n";
   f << "J: median over accepted grasps (contract §3; `inf` when d = 0). Time to first: when the "
-       "equal-time run's anytime trace (both planners' `on_improvement`) first held an accepted "
+       "equal-time run's anytime trace (both planners' `on_progress`) first held an accepted "
        "grasp. J vs time: the best J of that trace within each of ";
   for (size_t i = 0; i < cfg.ladder.size(); ++i) f << (i ? ", " : "") << cfg.ladder[i];
   f << " ms.\n\n";
@@ -411,17 +401,17 @@ int Main(int argc, char** argv) {
       continue;
     }
     const meshes::ObjectModel object = meshes::LoadObject(oc.source);
-    const meshes::Primitive vp = planning::VirtualPrimitive(object);
+    const planning::PlanRequest request = planning::MakePlanRequest(object, hand);
     std::optional<physics::PhysicsObject> phys;
     if (cfg.physics) phys = physics::MakePhysicsObject(object);
     std::cerr << "[" << oc.name << "]" << std::flush;
     for (const std::string& planner : planners) {
       for (int seed = 1; seed <= cfg.seeds; ++seed) {
-        // Equal time budget (validated), with the planner's anytime trace (on_improvement):
+        // Equal time budget (validated), with the planner's anytime trace (on_progress):
         // the time to the first accepted grasp and the J-vs-time ladder are read off it (the
         // best J reached within each rung's budget), not re-planned per rung.
         std::vector<planning::PlanProgress> trace;
-        PlanWithGrasp t = Plan(planner, object, vp, hand, cfg.time_ms, 0, seed, &trace);
+        PlanWithGrasp t = Plan(planner, request, cfg.time_ms, 0, seed, &trace);
         for (double b : cfg.ladder) {
           Run r;
           r.object = oc.name;
@@ -452,7 +442,7 @@ int Main(int argc, char** argv) {
         if (phys && t.grasp) Validate(cfg, hand, *phys, *t.grasp, &t.run);
         runs.push_back(t.run);
         // Equal evaluation budget (validated; 30 s time cap as a safety net).
-        PlanWithGrasp e = Plan(planner, object, vp, hand, 30000, cfg.evaluations, seed);
+        PlanWithGrasp e = Plan(planner, request, 30000, cfg.evaluations, seed);
         e.run.object = oc.name;
         e.run.klass = oc.klass;
         e.run.budget = "evals";

@@ -6,8 +6,10 @@
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "planning/plan_request.h"
 #include "planning/random_planner.h"
 #include "planning/realize.h"
+#include "planning/virtual_primitive.h"
 #include "taxonomy/preform.h"
 
 namespace trigrasp::planning {
@@ -38,11 +40,10 @@ BENCHMARK(BM_RealizeGraspCylinderPinch)->Unit(benchmark::kMicrosecond);
 void BM_PlanRandomBox(benchmark::State& state) {
   const meshes::ObjectModel object = meshes::LoadObject("box:0.06,0.04,0.2");
   const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  const meshes::Primitive prim = VirtualPrimitive(object);
-  RandomPlannerOptions options;
+  const PlanRequest request = MakePlanRequest(object, hand);  // the fit, once per object
   long evaluations = 0;
   for (auto _ : state) {
-    const PlanResult r = PlanRandom(object, prim, hand, options);
+    const PlanResult r = PlanRandom(request);
     evaluations = r.stats.quality_evaluations;
     benchmark::DoNotOptimize(r);
   }

@@ -13,6 +13,7 @@
 #include "dataset/grasp_file.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "planning/plan_request.h"
 #include "planning/random_planner.h"
 #include "taxonomy/grasp_type.h"
 
@@ -23,9 +24,7 @@ TEST(GraspRecord, PlannedGraspOnCoupledHand) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
   const kinematics::HandModel hand = kinematics::LoadHand("bh282");
   ASSERT_GT(hand.num_joints(), hand.num_dofs());  // mimic joints exist
-  planning::RandomPlannerOptions options;
-  const planning::PlanResult plan =
-      planning::PlanRandom(object, planning::VirtualPrimitive(object), hand, options);
+  const planning::PlanResult plan = planning::PlanRandom(planning::MakePlanRequest(object, hand));
   ASSERT_EQ(plan.status, planning::PlanStatus::kSuccess) << plan.message;
   const planning::PlannedGrasp& g = *plan.grasp;
 

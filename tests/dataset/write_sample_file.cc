@@ -19,6 +19,7 @@
 #include "meshes/object_model.h"
 #include "physics/grasp_validation.h"
 #include "physics/physics_object.h"
+#include "planning/plan_request.h"
 #include "planning/random_planner.h"
 
 int main(int argc, char** argv) {
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     const meshes::ObjectModel object = meshes::LoadObject(source);
     const kinematics::HandModel hand = kinematics::LoadHand("bh282");
     const physics::PhysicsObject body = physics::MakePhysicsObject(object);
-    const meshes::Primitive primitive = planning::VirtualPrimitive(object);
+    const planning::PlanRequest request = planning::MakePlanRequest(object, hand);
 
     dataset::GraspFile file;
     file.object_source = source;
@@ -53,10 +54,10 @@ int main(int argc, char** argv) {
         {"joint_names", hand.joint_names()},
         {"center", {object.center().x(), object.center().y(), object.center().z()}},
         {"torque_scale", object.torque_scale()}};
-    for (taxonomy::GraspType type : taxonomy::AllowedGraspTypes(primitive.shape)) {
-      planning::RandomPlannerOptions options;
-      options.grasp_types = {type};
-      const planning::PlanResult plan = planning::PlanRandom(object, primitive, hand, options);
+    for (taxonomy::GraspType type : request.GraspTypesToTry()) {
+      planning::PlanRequest one_type = request;
+      one_type.grasp_types = {type};
+      const planning::PlanResult plan = planning::PlanRandom(one_type);
       if (plan.status != planning::PlanStatus::kSuccess) continue;
       const planning::PlannedGrasp& g = *plan.grasp;
       const physics::ValidationResult v =

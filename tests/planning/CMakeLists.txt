@@ -1,5 +1,9 @@
-# Tests of planning/: acceptance, the random planner, the optimiser; two threads planning at once
+# Tests of planning/: the request, the front door, acceptance, the random planner, the optimiser;
+# two threads planning at once
 # on shared models (scripts/tsan runs the concurrency tests under TSan).
+trigrasp_test(planning_plan_request_test SOURCES plan_request_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_planner_test SOURCES planner_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_acceptance_test SOURCES acceptance_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_random_planner_test SOURCES random_planner_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_random_planner_concurrency_test SOURCES random_planner_concurrency_test.cc
   DEPS trigrasp::planning)

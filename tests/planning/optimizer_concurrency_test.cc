@@ -1,7 +1,7 @@
 // Thread safety of the optimising planner: one immutable ObjectModel and HandModel shared by two
 // threads that plan at the same time must give each thread exactly the answer of a
 // single-threaded run with the same seed (the evaluation budget ends the search, the time limit
-// is far away, so BestGrasp is deterministic per seed; Ipopt solves are serialised inside the
+// is far away, so the optimiser is deterministic per seed; Ipopt solves are serialised inside the
 // backend, which must not change any answer). Run under ThreadSanitizer by scripts/tsan (CTest
 // tests named *Concurrency*); in the normal build it checks the results only.
 
@@ -12,15 +12,22 @@
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "planning/optimizer.h"
+#include "planning/plan_request.h"
 
 namespace trigrasp::planning {
 namespace {
 
-SynthesisOptions Options(std::uint64_t seed) {
-  SynthesisOptions o;
-  o.seed = seed;
-  o.time_limit_ms = 600000;  // never binds: the evaluation budget ends the search
-  o.max_evaluations = 400;   // small: TSan slows everything ~10x
+PlanRequest Request(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                    std::uint64_t seed) {
+  PlanRequest request = MakePlanRequest(object, hand);
+  request.seed = seed;
+  request.budget.time_limit_ms = 600000;  // never binds: the evaluation budget ends the search
+  request.budget.max_evaluations = 400;   // small: TSan slows everything ~10x
+  return request;
+}
+
+OptimizerOptions Options() {
+  OptimizerOptions o;
   o.nlopt_seeds = 2;
   o.nlopt_evaluations_per_seed = 20;
   o.hand_stage_seeds = 1;
@@ -29,7 +36,7 @@ SynthesisOptions Options(std::uint64_t seed) {
 }
 
 // Bitwise equality: the same computation on the same inputs, only on another thread.
-void ExpectSame(const SynthesisResult& a, const SynthesisResult& b) {
+void ExpectSame(const OptimizerResult& a, const OptimizerResult& b) {
   EXPECT_EQ(a.plan.status, b.plan.status);
   EXPECT_EQ(a.plan.message, b.plan.message);
   EXPECT_EQ(a.summary.quality_evaluations, b.summary.quality_evaluations);
@@ -50,14 +57,14 @@ void ExpectSame(const SynthesisResult& a, const SynthesisResult& b) {
   EXPECT_EQ(a.plan.grasp->quality.J_normalized, b.plan.grasp->quality.J_normalized);
 }
 
-TEST(BestGraspConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswers) {
+TEST(OptimizerConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswers) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
   const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  const SynthesisResult ref1 = BestGrasp(object, hand, Options(1));
-  const SynthesisResult ref2 = BestGrasp(object, hand, Options(2));
-  SynthesisResult got1, got2;
-  std::thread t1([&] { got1 = BestGrasp(object, hand, Options(1)); });
-  std::thread t2([&] { got2 = BestGrasp(object, hand, Options(2)); });
+  const OptimizerResult ref1 = PlanOptimize(Request(object, hand, 1), Options());
+  const OptimizerResult ref2 = PlanOptimize(Request(object, hand, 2), Options());
+  OptimizerResult got1, got2;
+  std::thread t1([&] { got1 = PlanOptimize(Request(object, hand, 1), Options()); });
+  std::thread t2([&] { got2 = PlanOptimize(Request(object, hand, 2), Options()); });
   t1.join();
   t2.join();
   ExpectSame(ref1, got1);

@@ -20,10 +20,8 @@
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
-#include "opt/internal/hand_margin_problem.h"
-#include "opt/margin_nlp.h"
 #include "planning/acceptance.h"
-#include "planning/random_planner.h"
+#include "planning/plan_request.h"
 #include "planning/realize.h"
 #include "quality/grasp_quality.h"
 #include "taxonomy/preform.h"
@@ -47,8 +45,8 @@ const std::vector<std::string>& PrimitiveSpecs() {
 
 // The acceptance limits, recomputed without the planner's checker.
 void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
-                                 const kinematics::HandModel& hand, const planning::PlannedGrasp& g,
-                                 const SynthesisOptions& o) {
+                                 const kinematics::HandModel& hand, const PlannedGrasp& g,
+                                 const PlanRequest& request) {
   ASSERT_EQ(g.q.size(), hand.num_dofs());
   // Joint limits (exactly: the planner clamps to them).
   for (int i = 0; i < hand.num_dofs(); ++i) {
@@ -58,9 +56,9 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
   kinematics::HandData data(hand);
   kinematics::ForwardKinematics(hand, g.q, &data, kinematics::FkLevel::kPoses);
   std::vector<quality::Contact> contacts;
-  for (const planning::GraspContact& c : g.contacts) {
+  for (const GraspContact& c : g.contacts) {
     // Reach (with the project's reading that a pad's link touches the contact where
-    // its hull meets it — planning::LinkTouchPoint): the contact lies on the boundary of the
+    // its hull meets it — LinkTouchPoint): the contact lies on the boundary of the
     // link's convex hull to 1 mm. Independently: the largest signed facet-plane distance of the
     // contact (link frame) is the polytope's signed distance wherever the nearest feature is a
     // face, and a lower bound near edges, so |value| <= 1 mm is the check.
@@ -85,7 +83,7 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
       deepest = std::min(
           deepest, object.SignedDistance(X_OL * Eigen::Vector3d(hull.samples.col(s))).distance);
     }
-    if (o.table) {
+    if (request.acceptance.table) {
       for (int v = 0; v < hull.vertices.cols(); ++v) {
         EXPECT_GE((X_OL * Eigen::Vector3d(hull.vertices.col(v))).z(),
                   object.bounds().min().z() - 1e-3);
@@ -94,9 +92,7 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
   }
   EXPECT_GE(deepest, -1e-3);
   // Quality library on the returned contacts: force closure, and the reported numbers.
-  quality::QualityOptions q;
-  q.friction = o.friction;
-  q.cone_edges = o.cone_edges;
+  const quality::QualityOptions& q = request.quality;
   quality::WrenchFrame f;
   f.center = object.center();
   f.torque_scale = object.torque_scale();
@@ -107,15 +103,15 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
   EXPECT_NEAR(gq.J_normalized, g.quality.J_normalized, 1e-12);
 }
 
-class PrimitiveSynthesisTest : public ::testing::TestWithParam<std::string> {};
+class PrimitiveOptimizerTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(PrimitiveSynthesisTest, ReturnsAnAcceptedGrasp) {
+TEST_P(PrimitiveOptimizerTest, ReturnsAnAcceptedGrasp) {
   const meshes::ObjectModel object = meshes::LoadObject(GetParam());
-  SynthesisOptions o;
-  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  const PlanRequest request = MakePlanRequest(object, Barrett8());
+  const OptimizerResult r = PlanOptimize(request);
   ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
   ASSERT_TRUE(r.plan.grasp.has_value());
-  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
   EXPECT_EQ(r.plan.stats.seeds_tried, static_cast<int>(r.seeds.size()));
   EXPECT_GT(r.plan.stats.quality_evaluations, 0);
   EXPECT_FALSE(r.get_backend_details<opt::NloptBackend>().empty());
@@ -123,18 +119,18 @@ TEST_P(PrimitiveSynthesisTest, ReturnsAnAcceptedGrasp) {
 
 // The optimiser against 1,000 random preform samples of the same grasp type, each realised by
 // the same IK and judged by the same acceptance check: its J is at least the best accepted one.
-TEST_P(PrimitiveSynthesisTest, BeatsTheBestOfAThousandRandomSamples) {
+TEST_P(PrimitiveOptimizerTest, BeatsTheBestOfAThousandRandomSamples) {
   const meshes::ObjectModel object = meshes::LoadObject(GetParam());
   const kinematics::HandModel& hand = Barrett8();
-  SynthesisOptions o;
-  const SynthesisResult r = BestGrasp(object, hand, o);
+  const PlanRequest request = MakePlanRequest(object, hand);
+  const OptimizerResult r = PlanOptimize(request);
   ASSERT_TRUE(r.is_success()) << r.plan.message;
   const taxonomy::GraspType type = r.plan.grasp->type;
-  const std::vector<taxonomy::Preform> preforms = taxonomy::MakePreforms(
-      planning::VirtualPrimitive(object), {type}, taxonomy::ComputeHandLayout(hand));
+  const std::vector<taxonomy::Preform> preforms =
+      taxonomy::MakePreforms(request.virtual_primitive, {type}, taxonomy::ComputeHandLayout(hand));
   ASSERT_FALSE(preforms.empty());
   quality::QualityOptions q;
-  planning::AcceptanceOptions a;
+  AcceptanceOptions a;
   kinematics::HandData data(hand);
   std::mt19937_64 rng(12345);
   double best_random = -std::numeric_limits<double>::infinity();
@@ -154,10 +150,10 @@ TEST_P(PrimitiveSynthesisTest, BeatsTheBestOfAThousandRandomSamples) {
     quality::WrenchFrame f{object.center(), object.torque_scale()};
     if (!(quality::EvaluateGraspQuality(cs, q, f).J > best_random)) continue;
     kinematics::IkResult ik;
-    planning::PlannedGrasp g = planning::RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
-    g.quality = planning::ReportedQuality(object, g, q);
+    PlannedGrasp g = RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
+    g.quality = ReportedQuality(object, g, q);
     if (!(g.quality.J > best_random)) continue;  // only a better one needs the full check
-    if (planning::CheckAcceptance(object, hand, g, a, &data).accepted) {
+    if (CheckAcceptance(object, hand, g, a, &data).accepted) {
       best_random = g.quality.J;
       ++accepted;
     }
@@ -167,29 +163,33 @@ TEST_P(PrimitiveSynthesisTest, BeatsTheBestOfAThousandRandomSamples) {
       << "best of " << accepted << " improving accepted random samples";
 }
 
-INSTANTIATE_TEST_SUITE_P(Primitives, PrimitiveSynthesisTest, ::testing::ValuesIn(PrimitiveSpecs()));
+INSTANTIATE_TEST_SUITE_P(Primitives, PrimitiveOptimizerTest, ::testing::ValuesIn(PrimitiveSpecs()));
 
-TEST(SynthesisTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
+TEST(OptimizerTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
   // A 0.5 m sphere: the fingertips cannot span it.
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.25");
-  const SynthesisResult r = BestGrasp(object, Barrett8(), SynthesisOptions{});
-  EXPECT_EQ(r.plan.status, planning::PlanStatus::kUnreachable) << r.plan.message;
+  const OptimizerResult r = PlanOptimize(MakePlanRequest(object, Barrett8()));
+  EXPECT_EQ(r.plan.status, PlanStatus::kUnreachable) << r.plan.message;
   EXPECT_FALSE(r.plan.grasp.has_value());
   // No hang: a handful of IK / Ipopt attempts (generous bound for a loaded CI machine).
   EXPECT_LT(r.plan.stats.time_ms, 5000.0);
 }
 
-TEST(SynthesisTest, GraspTypeNotAllowedByThePrimitiveIsUnreachableImmediately) {
+TEST(OptimizerTest, GraspTypeNotAllowedByThePrimitiveIsRefused) {
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
-  SynthesisOptions o;
-  o.grasp_types = {taxonomy::GraspType::kPinch};  // Table 2: a sphere allows no pinch
-  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
-  EXPECT_EQ(r.plan.status, planning::PlanStatus::kUnreachable);
-  EXPECT_TRUE(r.seeds.empty());
-  EXPECT_LT(r.plan.stats.time_ms, 100.0);
+  PlanRequest request = MakePlanRequest(object, Barrett8());
+  request.grasp_types = {taxonomy::GraspType::kPinch};  // Table 2: a sphere allows no pinch
+  try {
+    PlanOptimize(request);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "grasp_types: pinch is not allowed for the object's primitive (sphere, paper "
+              "Table 2)");
+  }
 }
 
-TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
+TEST(OptimizerTest, TimeLimitIsHonouredWithinTenPercent) {
   // Not interruptible: a mesh's virtual-primitive fit (before the first time check, tens of ms
   // on a YCB scan) and one IK call (RealizeGrasp, ~5-40 ms on a loaded machine); the machine
   // running the tests may deschedule us for ~100 ms. So the limits tested are 400 ms on an
@@ -199,13 +199,14 @@ TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
       meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/003_cracker_box.obj");
   for (const double limit_ms : {400.0, 1000.0}) {
     const meshes::ObjectModel& object = limit_ms < 500 ? cylinder : scan;
-    SynthesisOptions o;
-    o.time_limit_ms = limit_ms;
+    PlanRequest request = MakePlanRequest(object, Barrett8());
+    request.budget.time_limit_ms = limit_ms;
+    OptimizerOptions o;
     o.screening_samples = 50;  // more work than fits: the limit must bind
     o.nlopt_seeds = 40;
     o.nlopt_evaluations_per_seed = 200;
     const auto t0 = std::chrono::steady_clock::now();
-    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    const OptimizerResult r = PlanOptimize(request, o);
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     // The bound on the reported time.
@@ -216,15 +217,15 @@ TEST(SynthesisTest, TimeLimitIsHonouredWithinTenPercent) {
   }
 }
 
-TEST(SynthesisTest, EvaluationLimitIsHonoured) {
+TEST(OptimizerTest, EvaluationLimitIsHonoured) {
   // Every quality evaluation counts (θ stage and hand stage alike); with a time limit the
   // anytime continuation spends the rest, so the count ends exactly at the limit.
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
   for (const long limit : {25L, 60L, 150L}) {
-    SynthesisOptions o;
-    o.max_evaluations = limit;
-    o.time_limit_ms = 30000;  // never binds
-    const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+    PlanRequest request = MakePlanRequest(object, Barrett8());
+    request.budget.max_evaluations = limit;
+    request.budget.time_limit_ms = 30000;  // never binds
+    const OptimizerResult r = PlanOptimize(request);
     EXPECT_EQ(r.plan.stats.quality_evaluations, limit) << r.summary.BriefReport();
     EXPECT_TRUE(r.summary.evaluation_limit_hit);
     EXPECT_FALSE(r.summary.time_limit_hit);
@@ -235,15 +236,15 @@ TEST(SynthesisTest, EvaluationLimitIsHonoured) {
   }
 }
 
-TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
+TEST(OptimizerTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
   const meshes::ObjectModel a = meshes::LoadObject("sphere:0.045");
   const meshes::ObjectModel b = meshes::LoadObject("cylinder:0.035,0.14");
-  const SynthesisOptions o;
-  const SynthesisResult sa = BestGrasp(a, Barrett8(), o);
-  const SynthesisResult sb = BestGrasp(b, Barrett8(), o);
-  SynthesisResult ta, tb;
-  std::thread th1([&] { ta = BestGrasp(a, Barrett8(), o); });
-  std::thread th2([&] { tb = BestGrasp(b, Barrett8(), o); });
+  const PlanRequest ra = MakePlanRequest(a, Barrett8()), rb = MakePlanRequest(b, Barrett8());
+  const OptimizerResult sa = PlanOptimize(ra);
+  const OptimizerResult sb = PlanOptimize(rb);
+  OptimizerResult ta, tb;
+  std::thread th1([&] { ta = PlanOptimize(ra); });
+  std::thread th2([&] { tb = PlanOptimize(rb); });
   th1.join();
   th2.join();
   for (const auto& [seq, par] : {std::pair{&sa, &ta}, std::pair{&sb, &tb}}) {
@@ -262,13 +263,13 @@ TEST(SynthesisTest, SameSeedSameAnswerAndThreadsAgreeWithSequentialRuns) {
 // point is within the call, and the last point is the returned grasp (its J from the
 // ray-shooting LP, the returned one from the quality library's full evaluation of the same
 // contacts: the same number up to the LP's round-off).
-TEST(SynthesisTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
+TEST(OptimizerTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
-  std::vector<planning::PlanProgress> trace;
-  SynthesisOptions o;
-  o.time_limit_ms = 300;  // includes the anytime continuation
-  o.on_improvement = [&](const planning::PlanProgress& p) { trace.push_back(p); };
-  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  std::vector<PlanProgress> trace;
+  PlanRequest request = MakePlanRequest(object, Barrett8());
+  request.budget.time_limit_ms = 300;  // includes the anytime continuation
+  request.on_progress = [&](const PlanProgress& p) { trace.push_back(p); };
+  const OptimizerResult r = PlanOptimize(request);
   ASSERT_TRUE(r.is_success()) << r.plan.message;
   ASSERT_FALSE(trace.empty());
   for (size_t i = 1; i < trace.size(); ++i) {
@@ -284,46 +285,33 @@ TEST(SynthesisTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
 // With a time limit the planner keeps searching until the limit (anytime continuation): J is at
 // least the no-limit answer's, which is where its trace passes first (same seed, same stream
 // up to that point), and the limit still holds.
-TEST(SynthesisTest, TimeLimitBuysAtLeastTheUnlimitedAnswer) {
+TEST(OptimizerTest, TimeLimitBuysAtLeastTheUnlimitedAnswer) {
   const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
-  const SynthesisResult unlimited = BestGrasp(object, Barrett8(), SynthesisOptions{});
+  PlanRequest request = MakePlanRequest(object, Barrett8());
+  const OptimizerResult unlimited = PlanOptimize(request);
   ASSERT_TRUE(unlimited.is_success()) << unlimited.plan.message;
-  SynthesisOptions o;
-  o.time_limit_ms = 1.5 * unlimited.plan.stats.time_ms + 200;  // room beyond the pipeline
-  const SynthesisResult limited = BestGrasp(object, Barrett8(), o);
+  // Room beyond the pipeline.
+  request.budget.time_limit_ms = 1.5 * unlimited.plan.stats.time_ms + 200;
+  const OptimizerResult limited = PlanOptimize(request);
   ASSERT_TRUE(limited.is_success()) << limited.plan.message;
-  ExpectAcceptedIndependently(object, Barrett8(), *limited.plan.grasp, o);
+  ExpectAcceptedIndependently(object, Barrett8(), *limited.plan.grasp, request);
   EXPECT_GE(limited.plan.grasp->quality.J, unlimited.plan.grasp->quality.J * (1 - 1e-12));
   EXPECT_GT(limited.plan.stats.quality_evaluations, unlimited.plan.stats.quality_evaluations);
-  EXPECT_LE(limited.plan.stats.time_ms, 1.10 * o.time_limit_ms);
+  EXPECT_LE(limited.plan.stats.time_ms, 1.10 * request.budget.time_limit_ms);
 }
 
-// Passing the virtual primitive is the same computation as letting BestGrasp fit it.
-TEST(SynthesisTest, GivenVirtualPrimitiveGivesTheSameAnswer) {
-  const meshes::ObjectModel object = meshes::LoadObject("cup");
-  const SynthesisOptions o;
-  const SynthesisResult fitted = BestGrasp(object, Barrett8(), o);
-  const SynthesisResult given =
-      BestGrasp(object, planning::VirtualPrimitive(object), Barrett8(), o);
-  ASSERT_EQ(fitted.plan.status, given.plan.status);
-  ASSERT_TRUE(given.plan.grasp.has_value()) << given.plan.message;
-  EXPECT_EQ(fitted.plan.grasp->quality.J, given.plan.grasp->quality.J);
-  EXPECT_EQ(fitted.plan.grasp->q, given.plan.grasp->q);
-  EXPECT_EQ(fitted.plan.stats.quality_evaluations, given.plan.stats.quality_evaluations);
-  ExpectAcceptedIndependently(object, Barrett8(), *given.plan.grasp, o);
-}
-
-// The optional Ipopt stages (off by default) run end to end inside BestGrasp: with the
+// The optional Ipopt stages (off by default) run end to end inside the optimiser: with the
 // hand-aware search off, seeds whose θ* is rejected go to Ipopt feasibility restoration and the
 // margin NLP; every solve reports a real Ipopt status and iteration count, the per-iteration
 // wall-clock cap keeps them bounded, and whatever is returned passes the independent check.
-TEST(SynthesisTest, OptionalIpoptStagesRunEndToEnd) {
+TEST(OptimizerTest, OptionalIpoptStagesRunEndToEnd) {
   const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
-  SynthesisOptions o;
+  const PlanRequest request = MakePlanRequest(object, Barrett8());
+  OptimizerOptions o;
   o.hand_search_evaluations = 0;
   o.run_ipopt_stage = true;
   o.run_ipopt_margin = true;
-  const SynthesisResult r = BestGrasp(object, Barrett8(), o);
+  const OptimizerResult r = PlanOptimize(request, o);
   const auto& solves = r.get_backend_details<opt::IpoptBackend>();
   ASSERT_FALSE(solves.empty()) << r.summary.BriefReport();
   EXPECT_EQ(static_cast<int>(solves.size()), r.summary.ipopt_solves);
@@ -337,24 +325,35 @@ TEST(SynthesisTest, OptionalIpoptStagesRunEndToEnd) {
   }
   EXPECT_EQ(iterations, r.summary.ipopt_iterations);
   ASSERT_TRUE(r.is_success()) << r.plan.message;  // the cone's spherical seed is accepted
-  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, o);
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
 }
 
-TEST(SynthesisTest, InvalidOptionsNameTheField) {
+TEST(OptimizerTest, InvalidOptionsNameTheField) {
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
-  SynthesisOptions o;
-  o.friction = -0.1;
-  try {
-    BestGrasp(object, Barrett8(), o);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos) << e.what();
-  }
-  o = SynthesisOptions{};
-  o.cone_edges = 2;
-  std::string error;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("cone_edges"), std::string::npos);
+  const PlanRequest good = MakePlanRequest(object, Barrett8());
+  auto expect_throw = [&](const PlanRequest& request, const OptimizerOptions& o,
+                          const std::string& message) {
+    try {
+      PlanOptimize(request, o);
+      ADD_FAILURE() << "no throw for " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
+    }
+  };
+  PlanRequest request = good;
+  request.quality.friction = -0.1;
+  expect_throw(request, {}, "friction: ");
+  request = good;
+  request.quality.cone_edges = 65;  // the optimiser's own limit
+  expect_throw(request, {}, "optimizer: cone_edges");
+  OptimizerOptions o;
+  o.nlopt_evaluations_per_seed = 0;
+  expect_throw(good, o, "optimizer: nlopt_evaluations_per_seed");
+  o = {};
+  o.run_ipopt_stage = true;
+  request = good;
+  request.quality.model = quality::ContactModel::kSoftFinger;
+  expect_throw(request, o, "optimizer: run_ipopt_stage");
 }
 
 }  // namespace

@@ -11,16 +11,23 @@
 
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "planning/plan_request.h"
 #include "planning/random_planner.h"
 
 namespace trigrasp::planning {
 namespace {
 
-RandomPlannerOptions Options(std::uint64_t seed) {
+// One fit per object, shared by every request (as a caller planning it many times would).
+PlanRequest Request(const PlanRequest& base, std::uint64_t seed) {
+  PlanRequest request = base;
+  request.seed = seed;
+  request.budget.max_evaluations = 120;  // small: TSan slows the planner ~10x; it ends every run
+  request.budget.time_limit_ms = 0;      // no clock: deterministic per seed
+  return request;
+}
+
+RandomPlannerOptions Options() {
   RandomPlannerOptions o;
-  o.seed = seed;
-  o.max_evaluations = 120;  // small: TSan slows the planner ~10x; the budget ends every run
-  o.time_limit_ms = 0;      // no clock: deterministic per seed
   o.max_rounds = 3;
   return o;
 }
@@ -55,14 +62,14 @@ TEST(RandomPlannerConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswe
   const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
   for (const auto& object : objects) {
     SCOPED_TRACE(object.source());
-    const meshes::Primitive primitive = VirtualPrimitive(object);
+    const PlanRequest base = MakePlanRequest(object, hand);
     // Reference answers, one thread.
-    const PlanResult ref1 = PlanRandom(object, primitive, hand, Options(1));
-    const PlanResult ref2 = PlanRandom(object, primitive, hand, Options(2));
+    const PlanResult ref1 = PlanRandom(Request(base, 1), Options());
+    const PlanResult ref2 = PlanRandom(Request(base, 2), Options());
     // Both cores at once, each thread with its own seed, sharing object and hand.
     PlanResult got1, got2;
-    std::thread t1([&] { got1 = PlanRandom(object, primitive, hand, Options(1)); });
-    std::thread t2([&] { got2 = PlanRandom(object, primitive, hand, Options(2)); });
+    std::thread t1([&] { got1 = PlanRandom(Request(base, 1), Options()); });
+    std::thread t2([&] { got2 = PlanRandom(Request(base, 2), Options()); });
     t1.join();
     t2.join();
     ExpectSame(ref1, got1);

@@ -1,0 +1,119 @@
+// The acceptance check both planners apply (planning/acceptance.h), on grasps the random planner
+// accepted and on the same grasps moved to violate one requirement at a time.
+
+#include "planning/acceptance.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
+#include "planning/plan_request.h"
+#include "planning/random_planner.h"
+
+namespace trigrasp::planning {
+namespace {
+
+class AcceptanceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    hand_ = new kinematics::HandModel(kinematics::LoadHand("barrett8"));
+  }
+  static void TearDownTestSuite() {
+    delete hand_;
+    hand_ = nullptr;
+  }
+  static kinematics::HandModel* hand_;
+};
+kinematics::HandModel* AcceptanceTest::hand_ = nullptr;
+
+// The search loops' bounded penetration (exact_penetration = false) against the exact check on
+// the same grasps pushed 0..6 mm into the object: the same verdict every time, the same
+// penetration whenever it exceeds the limit, and never more than the exact value below it.
+TEST_F(AcceptanceTest, BoundedPenetrationKeepsTheVerdictAndTheExcess) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  const PlanResult r = PlanRandom(MakePlanRequest(object, *hand_));
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  kinematics::HandData data(*hand_);
+  AcceptanceOptions exact;
+  AcceptanceOptions bounded = exact;
+  bounded.exact_penetration = false;
+  int rejected = 0, accepted = 0;
+  for (int k = 0; k <= 24; ++k) {
+    for (size_t c = 0; c < r.grasp->contacts.size(); ++c) {
+      PlannedGrasp g = *r.grasp;
+      g.X_OH.translation() += 0.00025 * k * g.contacts[c].nhat_OC;
+      const AcceptanceReport e = CheckAcceptance(object, *hand_, g, exact, &data);
+      const AcceptanceReport b = CheckAcceptance(object, *hand_, g, bounded, &data);
+      EXPECT_EQ(e.accepted, b.accepted) << k;
+      EXPECT_EQ(e.penetration_ok, b.penetration_ok) << k;
+      if (e.max_penetration_m > exact.max_penetration_m) {
+        EXPECT_EQ(e.max_penetration_m, b.max_penetration_m) << k;  // same samples, same minimum
+      } else {
+        EXPECT_LE(b.max_penetration_m, e.max_penetration_m) << k;
+      }
+      (e.penetration_ok ? accepted : rejected)++;
+    }
+  }
+  EXPECT_GT(rejected, 0);  // both sides of the limit were exercised
+  EXPECT_GT(accepted, 0);
+}
+
+// The acceptance check rejects each violated requirement of an accepted grasp on its own.
+TEST_F(AcceptanceTest, AcceptanceRejectsEachViolation) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  const PlanResult r = PlanRandom(MakePlanRequest(object, *hand_));
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  kinematics::HandData data(*hand_);
+  AcceptanceOptions ao;
+  EXPECT_TRUE(CheckAcceptance(object, *hand_, *r.grasp, ao, &data).accepted);
+  // The whole hand moved 5 mm away from the object along the first contact's normal: that
+  // contact's link no longer touches it (5 mm > 1 mm).
+  PlannedGrasp away = *r.grasp;
+  away.X_OH.translation() -= 0.005 * away.contacts[0].nhat_OC;
+  const AcceptanceReport ra = CheckAcceptance(object, *hand_, away, ao, &data);
+  EXPECT_FALSE(ra.reach_ok);
+  EXPECT_GT(ra.max_reach_error_m, 1e-3);
+  EXPECT_FALSE(ra.accepted);
+  // Pushed 5 mm into the object: the contacting link penetrates (>= ~5 mm - tolerance > 1 mm).
+  PlannedGrasp into = *r.grasp;
+  into.X_OH.translation() += 0.005 * into.contacts[0].nhat_OC;
+  const AcceptanceReport ri = CheckAcceptance(object, *hand_, into, ao, &data);
+  EXPECT_FALSE(ri.penetration_ok);
+  EXPECT_GT(ri.max_penetration_m, 1e-3);
+  // A joint beyond its upper limit.
+  PlannedGrasp limits = *r.grasp;
+  limits.q[0] = hand_->q_upper()[0] + 0.1;
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, limits, ao, &data).limits_ok);
+  // Not force closure.
+  PlannedGrasp weak = *r.grasp;
+  weak.quality.force_closure = false;
+  weak.quality.J = -0.5;
+  const AcceptanceReport rw = CheckAcceptance(object, *hand_, weak, ao, &data);
+  EXPECT_FALSE(rw.accepted);
+  EXPECT_EQ(rw.reason, "not force closure");
+  // A table plane 0.5 m above the object's top: every link is below it.
+  AcceptanceOptions table = ao;
+  table.table = true;
+  table.z_table = object.bounds().max().z() + 0.5;
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, *r.grasp, table, &data).table_ok);
+}
+
+// Objects within a few tolerances across cannot be judged; 5 mm (the floor at the default 1 mm
+// tolerances) and above can.
+TEST_F(AcceptanceTest, ObjectWithinTheTolerancesIsTooSmall) {
+  AcceptanceOptions ao;
+  std::string why;
+  EXPECT_TRUE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0005"), ao, &why));
+  EXPECT_NE(why.find("mm across"), std::string::npos) << why;
+  EXPECT_TRUE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.00249"), ao, nullptr));
+  EXPECT_FALSE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0025"), ao, nullptr));
+  ao.max_reach_error_m = 1e-4;
+  ao.max_penetration_m = 1e-4;  // tighter tolerances: a 1 mm ball is judged
+  EXPECT_FALSE(TooSmallForAcceptance(meshes::LoadObject("sphere:0.0005"), ao, nullptr));
+}
+
+}  // namespace
+}  // namespace trigrasp::planning

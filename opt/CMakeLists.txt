@@ -14,6 +14,7 @@ trigrasp_library(opt
     trigrasp::meshes
   PRIVATE_DEPS
     trigrasp::math
+    trigrasp::quality
     PkgConfig::IPOPT
     NLopt::nlopt_cxx
 )

@@ -4,18 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "quality/wrench_map.h"
+
 namespace trigrasp::quality {
 
 TangentBasis ComputeTangentBasis(const Eigen::Vector3d& nhat) {
-  // e_k: the axis of smallest |n_k|, lowest k on ties (strict comparison keeps the first).
-  int k = 0;
-  for (int i = 1; i < 3; ++i) {
-    if (std::abs(nhat[i]) < std::abs(nhat[k])) k = i;
-  }
   TangentBasis basis;
-  basis.axis = k;
-  basis.t1 = nhat.cross(Eigen::Vector3d::Unit(k)).normalized();
-  basis.t2 = nhat.cross(basis.t1);
+  TangentBasisOf(nhat, &basis.t1, &basis.t2, &basis.axis);
   return basis;
 }
 

@@ -13,6 +13,7 @@
 #include "quality/friction_cone.h"
 #include "quality/grasp_wrench_space.h"
 #include "quality/internal/wrenches.h"
+#include "quality/wrench_map.h"
 
 namespace trigrasp::quality {
 
@@ -482,7 +483,7 @@ RayShootingResult RayShoot(const Contact* contacts, int n, const QualityOptions&
                                   "]: point or normal is not finite or the normal is zero");
     }
     if (options.model != ContactModel::kFrictionless && ws.table_edges != options.cone_edges) {
-      internal::ConeAngleTable(options.cone_edges, ws.cos_table.data(), ws.sin_table.data());
+      ConeAngleTable(options.cone_edges, ws.cos_table.data(), ws.sin_table.data());
       ws.table_edges = options.cone_edges;
     }
     internal::ContactWrenchesWithTable(contacts[i], options, frame, ws.cos_table.data(),

@@ -1,46 +1,58 @@
 #include "opt/internal/wrench_jet.h"
 
-#include <Eigen/Geometry>
-#include <cmath>
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <unsupported/Eigen/AutoDiff>
 
-#include "math/skew.h"
+#include "quality/contact.h"
+#include "quality/wrench_map.h"
 
 namespace trigrasp::opt::internal {
+namespace {
+
+// Value and gradient with respect to (p, n) in R^6: fixed size, so no allocation.
+using Jet6 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+using JetVector3 = Eigen::Matrix<Jet6, 3, 1>;
+
+}  // namespace
+
 void ContactWrenchJets(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                        const WrenchSettings& settings, std::vector<WrenchJet>* jets) {
   const int m = settings.cone_edges;
+  if (m < 1 || m > kMaxJetConeEdges) {
+    throw std::invalid_argument("WrenchSettings.cone_edges: " + std::to_string(m) +
+                                " is not in 1.." + std::to_string(kMaxJetConeEdges));
+  }
   if (static_cast<int>(jets->size()) < m) jets->resize(m);
-  // Axis of smallest |n_k|, lowest k on ties (contract §2).
-  int k = 0;
-  for (int i = 1; i < 3; ++i) {
-    if (std::abs(n[i]) < std::abs(n[k])) k = i;
+  // The contract's map itself (quality/wrench_map.h), differentiated: seed d/dp_i and d/dn_i.
+  JetVector3 p_jet, n_jet;
+  for (int i = 0; i < 3; ++i) {
+    p_jet[i] = Jet6(p[i], 6, i);
+    n_jet[i] = Jet6(n[i], 6, 3 + i);
   }
-  const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
-  const Eigen::Vector3d u = n.cross(e);
-  const double u_norm = u.norm();
-  const Eigen::Vector3d t1 = u / u_norm;
-  const Eigen::Vector3d t2 = n.cross(t1);
-  // d t1 / d n = (I − t1 t1ᵀ)/|u| · d u/d n, with u = n × e = −[e]× n.
-  const Eigen::Matrix3d dt1_dn =
-      (Eigen::Matrix3d::Identity() - t1 * t1.transpose()) / u_norm * (-math::Skew(e));
-  // t2 = n × t1 → d t2/d n = −[t1]× + [n]× d t1/d n.
-  const Eigen::Matrix3d dt2_dn = -math::Skew(t1) + math::Skew(n) * dt1_dn;
-  const Eigen::Vector3d r = p - settings.center;
-  const double inv_rho = 1.0 / settings.torque_scale;
-  const double mu = settings.friction;
-  for (int j = 0; j < m; ++j) {
-    const double a = 2.0 * M_PI * j / m;
-    const double ca = std::cos(a), sa = std::sin(a);
-    const Eigen::Vector3d f = n + mu * (ca * t1 + sa * t2);
-    const Eigen::Matrix3d df_dn = Eigen::Matrix3d::Identity() + mu * (ca * dt1_dn + sa * dt2_dn);
-    WrenchJet& jet = (*jets)[j];
-    jet.w.head<3>() = f;
-    jet.w.tail<3>() = r.cross(f) * inv_rho;
-    jet.dw_dp.topRows<3>().setZero();
-    jet.dw_dp.bottomRows<3>() = -math::Skew(f) * inv_rho;  // d(r × f)/d r = −[f]×
-    jet.dw_dn.topRows<3>() = df_dn;
-    jet.dw_dn.bottomRows<3>() = math::Skew(r) * df_dn * inv_rho;
-  }
+  quality::QualityOptions options;
+  options.friction = settings.friction;
+  options.cone_edges = m;
+  options.model = quality::ContactModel::kPointWithFriction;
+  quality::WrenchFrame frame;
+  frame.center = settings.center;
+  frame.torque_scale = settings.torque_scale;
+  std::array<double, kMaxJetConeEdges> cos_table, sin_table;
+  quality::ConeAngleTable(m, cos_table.data(), sin_table.data());
+  quality::ForEachContactWrench(
+      p_jet, n_jet, options, frame, cos_table.data(), sin_table.data(),
+      [jets](int j, const JetVector3& f, const JetVector3& tau) {
+        WrenchJet& jet = (*jets)[j];
+        for (int i = 0; i < 3; ++i) {
+          jet.w[i] = f[i].value();
+          jet.w[3 + i] = tau[i].value();
+          jet.dw_dp.row(i) = f[i].derivatives().head<3>().transpose();
+          jet.dw_dn.row(i) = f[i].derivatives().tail<3>().transpose();
+          jet.dw_dp.row(3 + i) = tau[i].derivatives().head<3>().transpose();
+          jet.dw_dn.row(3 + i) = tau[i].derivatives().tail<3>().transpose();
+        }
+      });
 }
 
 }  // namespace trigrasp::opt::internal

@@ -1,17 +1,21 @@
 #pragma once
 // Contact wrenches of the contract (§2) together with their first derivatives with respect to
-// the contact point and normal. An implementation independent of quality/: the Ipopt stage needs
-// the wrench points themselves (not only J), and tests cross-check the two.
+// the contact point and normal: the quality library's wrench map (quality/wrench_map.h) evaluated
+// on forward-mode autodiff scalars. The Ipopt stage needs the wrench points themselves (not only
+// J) and their Jacobians.
 
 #include <Eigen/Core>
 #include <vector>
 
 namespace trigrasp::opt::internal {
 
+/// Largest cone ContactWrenchJets linearises (its angle tables live on the stack).
+inline constexpr int kMaxJetConeEdges = 64;
+
 /// Settings of the linearised point-with-friction contact model (contract §2).
 struct WrenchSettings {
-  double friction = 0.5;                             ///< Coulomb coefficient μ ≥ 0.
-  int cone_edges = 8;                                ///< m ≥ 3 edges of the linearised cone.
+  double friction = 0.5;  ///< Coulomb coefficient μ ≥ 0.
+  int cone_edges = 8;     ///< m edges of the linearised cone, 3..kMaxJetConeEdges.
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< Object reference point c.
   double torque_scale = 1.0;                         ///< ρ > 0.
 };
@@ -28,7 +32,8 @@ struct WrenchJet {
 /// Tangent basis exactly as the contract: t1 = normalize(n × e_k) with e_k the axis of smallest
 /// |n_k| (lowest k on ties), t2 = n × t1; f_j = n + μ (cos(2πj/m) t1 + sin(2πj/m) t2);
 /// w_j = [f_j; (p − c) × f_j / ρ]. The axis choice k is piecewise constant, so the derivative is
-/// that of the current branch.
+/// that of the current branch; n is differentiated as a free 3-vector (not kept unit).
+/// @throws std::invalid_argument when cone_edges is not in 1..kMaxJetConeEdges.
 void ContactWrenchJets(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                        const WrenchSettings& settings, std::vector<WrenchJet>* jets);
 

@@ -1,15 +1,12 @@
 #pragma once
 // Wrench construction with precomputed cone-edge angles (shared by the public ContactWrenches
-// and the fast path, which caches the table in its workspace).
+// and the fast path, which caches the table in its workspace): ForEachContactWrench in double.
 
 #include <Eigen/Core>
 
 #include "quality/contact.h"
 
 namespace trigrasp::quality::internal {
-
-/// Fills cos_table[j] = cos(2 pi j/m), sin_table[j] = sin(2 pi j/m), j = 0..m-1.
-void ConeAngleTable(int m, double* cos_table, double* sin_table);
 
 /// ContactWrenches() with the angle table of options.cone_edges given.
 void ContactWrenchesWithTable(const Contact& contact, const QualityOptions& options,

@@ -170,13 +170,35 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   // Every corner of the file is shared by the neighbouring facets bit-identically: the STL
   // reader joins them into lon * (lat - 1) + 2 vertices.
   EXPECT_EQ(stats.at("vertices").get<int64_t>(), int64_t{kLon} * kLon + 2);
-  // The plan, with a time limit.
+  // The plan, with a time limit: a contract §7 answer about this ball.
   const RunResult r = RunTrigrasp(dir, "plan " + (dir / "ball.stl") + " --time-limit-ms 5000");
   const json j = ParsePlan(r);
   ExpectExitMatchesStatus(r, j);
-  EXPECT_NE(j.value("status", ""), "");
-  if (j.at("object").contains("triangles")) {
-    EXPECT_EQ(j.at("object").at("triangles").get<int64_t>(), n);
+  const std::string status = j.value("status", "");
+  EXPECT_TRUE(status == "success" || status == "no_force_closure" || status == "unreachable" ||
+              status == "time_limit")
+      << status;
+  // The object is the 4 cm ball: its vertices lie on the sphere (float32 coordinates, error
+  // ~1e-9 m) and it is symmetric about the origin, so the centre is the origin and the torque
+  // scale the radius, to 1e-6 m; the fitted primitive is that sphere (1 % on the radius).
+  const json& object = j.at("object");
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(object.at("center")[i].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(object.at("torque_scale").get<double>(), 0.04, 1e-6);
+  EXPECT_EQ(object.at("primitive").at("primitive"), "sphere") << object.dump();
+  EXPECT_NEAR(object.at("primitive").at("dimensions").at("radius").get<double>(), 0.04, 4e-4);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+  // A 4 cm ball is well within the hand's span: 5 s of planning find a grasp (the sanitizer
+  // builds, ~10x slower, may run out of time, which the status check above admits).
+  EXPECT_EQ(status, "success") << j.value("message", "");
+#endif
+  if (status == "success") {
+    // The contacts are ray hits on the facets: within the facets' sagitta (r (2 pi / lon)^2 / 8
+    // ~ 2e-7 m at 1000 longitudes) plus float32 rounding of the ball's radius; 1e-5 m bound.
+    for (const json& contact : j.at("grasp").at("contacts")) {
+      const json& p = contact.at("point");
+      const double x = p[0].get<double>(), y = p[1].get<double>(), z = p[2].get<double>();
+      EXPECT_NEAR(std::sqrt(x * x + y * y + z * z), 0.04, 1e-5) << contact.dump();
+    }
   }
   // Peak memory of the planner process (the largest child so far; the earlier children are far
   // smaller). The machine has 24 GB shared by several processes: allow 4 GB.

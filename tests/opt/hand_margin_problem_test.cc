@@ -17,14 +17,12 @@
 #include "planning/realize.h"
 #include "planning/virtual_primitive.h"
 #include "taxonomy/preform.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::opt {
 namespace {
 
-const kinematics::HandModel& Barrett8() {
-  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  return hand;
-}
+using planning::testing::Barrett8;
 
 // The hand-level NLP: analytic Jacobians (pad/point Jacobians, SO(3) chain, distance rows,
 // curvature term) against central differences, at an IK configuration on a sphere and on a

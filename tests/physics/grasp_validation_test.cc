@@ -62,7 +62,7 @@ TEST_F(GraspValidationTest, ThreeFingerSphericalGraspHolds) {
     EXPECT_EQ(g.touching_link[f], hand_.fingers()[f].links.back()) << "finger " << f;
   }
   ValidationOptions options;
-  options.sliding_friction = 1.0;  // "high friction" case of the issue
+  options.sliding_friction = 1.0;  // the high-friction case: a three-finger grip holds
   const ValidationResult r = ValidateGrasp(hand_, sphere_, g.X_OH, g.joint_values, options);
   ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
   // The fingers were closed until their hull samples (6 mm apart) touch: the true hull can dip

@@ -12,22 +12,15 @@
 #include "meshes/object_model.h"
 #include "planning/plan_request.h"
 #include "planning/random_planner.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
 
 class AcceptanceTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    hand_ = new kinematics::HandModel(kinematics::LoadHand("barrett8"));
-  }
-  static void TearDownTestSuite() {
-    delete hand_;
-    hand_ = nullptr;
-  }
-  static kinematics::HandModel* hand_;
+  const kinematics::HandModel* hand_ = &testing::Barrett8();
 };
-kinematics::HandModel* AcceptanceTest::hand_ = nullptr;
 
 // The search loops' bounded penetration (exact_penetration = false) against the exact check on
 // the same grasps pushed 0..6 mm into the object: the same verdict every time, the same

@@ -25,19 +25,17 @@
 #include "planning/realize.h"
 #include "quality/grasp_quality.h"
 #include "taxonomy/preform.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
 
-const kinematics::HandModel& Barrett8() {
-  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  return hand;
-}
+using testing::Barrett8;
 
 // Primitives sized like the paper's objects (a few centimetres, within the hand's span).
 const std::vector<std::string>& PrimitiveSpecs() {
   // The 4 cm sphere is the benchmark's: its contact-only optimum is out of the fingers' reach,
-  // so it needs the hand-aware θ search (before that search it was never accepted).
+  // so it needs the hand-aware θ search.
   static const std::vector<std::string> specs = {"sphere:0.04", "box:0.05,0.05,0.12",
                                                  "cylinder:0.035,0.14", "cone:0.045,0.02,0.14"};
   return specs;
@@ -158,6 +156,12 @@ TEST_P(PrimitiveOptimizerTest, BeatsTheBestOfAThousandRandomSamples) {
       ++accepted;
     }
   }
+  // The comparison needs a real best: uniform samples of the returned type are mostly accepted
+  // on these primitives (measured with this stream: 506-947 of the 1000, i.e. 50-95 %, of which
+  // 6-12 improve on the best so far), so none accepted means the realisation or the acceptance
+  // check broke, not bad luck.
+  ASSERT_GE(accepted, 1) << "no random sample was accepted";
+  EXPECT_GT(best_random, 0.0);  // accepted grasps are force closure
   // Ties are common (symmetric optima, e.g. J = 3 on a box): compare with a 1e-9 relative slack.
   EXPECT_GE(r.plan.grasp->quality.J, best_random * (1 - 1e-9))
       << "best of " << accepted << " improving accepted random samples";
@@ -209,7 +213,7 @@ TEST(OptimizerTest, TimeLimitIsHonouredWithinTenPercent) {
     const OptimizerResult r = PlanOptimize(request, o);
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    // The bound on the reported time.
+    // The bound on the reported time: the limit plus 10 %.
     EXPECT_LE(r.plan.stats.time_ms, 1.10 * limit_ms) << r.summary.BriefReport();
     // The caller's wall clock agrees with the report (generous: on a loaded 2-core machine one
     // descheduling between the two clock reads costs ~100 ms).

@@ -15,14 +15,12 @@
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
 #include "meshes/triangle_mesh.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
 
-const kinematics::HandModel& Barrett8() {
-  static const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  return hand;
-}
+using testing::Barrett8;
 
 TEST(PlanRequestTest, AnalyticObjectIsItsOwnPrimitiveWithFitScoreOne) {
   const meshes::ObjectModel box = meshes::LoadObject("box:0.06,0.04,0.2");

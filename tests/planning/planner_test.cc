@@ -8,30 +8,17 @@
 #include <stdexcept>
 #include <string>
 
-#include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
 
-void ExpectSamePlan(const PlanResult& a, const PlanResult& b) {
-  EXPECT_EQ(a.status, b.status);
-  EXPECT_EQ(a.message, b.message);
-  EXPECT_EQ(a.stats.quality_evaluations, b.stats.quality_evaluations);
-  EXPECT_EQ(a.stats.solver_iterations, b.stats.solver_iterations);
-  EXPECT_EQ(a.stats.seeds_tried, b.stats.seeds_tried);
-  ASSERT_EQ(a.grasp.has_value(), b.grasp.has_value());
-  if (!a.grasp) return;
-  EXPECT_EQ(a.grasp->preform, b.grasp->preform);
-  EXPECT_EQ(a.grasp->q, b.grasp->q);
-  EXPECT_TRUE(a.grasp->X_OH.matrix() == b.grasp->X_OH.matrix());
-  EXPECT_EQ(a.grasp->quality.J, b.grasp->quality.J);
-}
+using testing::ExpectSamePlan;
 
 TEST(PlannerTest, PlanIsTheChosenPlanner) {
   const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
-  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  PlanRequest request = MakePlanRequest(object, hand);
+  PlanRequest request = MakePlanRequest(object, testing::Barrett8());
   request.budget.max_evaluations = 300;  // the budget, not the clock, ends both searches
   request.seed = 4;
   PlannerOptions options;
@@ -52,8 +39,7 @@ TEST(PlannerTest, PlanIsTheChosenPlanner) {
 
 TEST(PlannerTest, OnlyTheChosenPlannersOptionsAreChecked) {
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
-  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
-  PlanRequest request = MakePlanRequest(object, hand);
+  PlanRequest request = MakePlanRequest(object, testing::Barrett8());
   request.budget.max_evaluations = 30;
   PlannerOptions options;
   options.planner = PlannerKind::kOptimize;

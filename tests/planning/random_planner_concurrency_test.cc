@@ -13,6 +13,7 @@
 #include "meshes/object_model.h"
 #include "planning/plan_request.h"
 #include "planning/random_planner.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
@@ -30,27 +31,6 @@ RandomPlannerOptions Options() {
   RandomPlannerOptions o;
   o.max_rounds = 3;
   return o;
-}
-
-// Bitwise equality: the same computation on the same inputs, only on another thread.
-void ExpectSame(const PlanResult& a, const PlanResult& b) {
-  EXPECT_EQ(a.status, b.status);
-  EXPECT_EQ(a.message, b.message);
-  EXPECT_EQ(a.stats.quality_evaluations, b.stats.quality_evaluations);
-  EXPECT_EQ(a.stats.solver_iterations, b.stats.solver_iterations);
-  EXPECT_EQ(a.stats.seeds_tried, b.stats.seeds_tried);
-  ASSERT_EQ(a.grasp.has_value(), b.grasp.has_value());
-  if (!a.grasp) return;
-  EXPECT_EQ(a.grasp->type, b.grasp->type);
-  EXPECT_EQ(a.grasp->preform, b.grasp->preform);
-  EXPECT_TRUE(a.grasp->X_OH.matrix() == b.grasp->X_OH.matrix());
-  EXPECT_TRUE(a.grasp->q == b.grasp->q);
-  EXPECT_EQ(a.grasp->quality.J_normalized, b.grasp->quality.J_normalized);
-  ASSERT_EQ(a.grasp->contacts.size(), b.grasp->contacts.size());
-  for (size_t i = 0; i < a.grasp->contacts.size(); ++i) {
-    EXPECT_TRUE(a.grasp->contacts[i].p_OC == b.grasp->contacts[i].p_OC);
-    EXPECT_TRUE(a.grasp->contacts[i].nhat_OC == b.grasp->contacts[i].nhat_OC);
-  }
 }
 
 TEST(RandomPlannerConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswers) {
@@ -72,8 +52,8 @@ TEST(RandomPlannerConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswe
     std::thread t2([&] { got2 = PlanRandom(Request(base, 2), Options()); });
     t1.join();
     t2.join();
-    ExpectSame(ref1, got1);
-    ExpectSame(ref2, got2);
+    testing::ExpectSamePlan(ref1, got1);
+    testing::ExpectSamePlan(ref2, got2);
     // The runs did work (a plan that evaluates nothing would trivially agree).
     EXPECT_GT(ref1.stats.quality_evaluations, 0);
   }

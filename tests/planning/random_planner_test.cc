@@ -18,6 +18,7 @@
 #include "meshes/object_model.h"
 #include "planning/acceptance.h"
 #include "quality/grasp_quality.h"
+#include "tests/planning/planning_test_util.h"
 
 namespace trigrasp::planning {
 namespace {
@@ -28,16 +29,8 @@ constexpr double kSampleSpacing = 0.006;
 
 class RandomPlannerTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    hand_ = new kinematics::HandModel(kinematics::LoadHand("barrett8"));
-  }
-  static void TearDownTestSuite() {
-    delete hand_;
-    hand_ = nullptr;
-  }
-  static kinematics::HandModel* hand_;
+  const kinematics::HandModel* hand_ = &testing::Barrett8();
 };
-kinematics::HandModel* RandomPlannerTest::hand_ = nullptr;
 
 // Independent re-check of an accepted grasp: each contact's link reaches the contact plane but
 // not past it (its deepest hull vertex along the contact normal within 1 mm of the plane) and

@@ -4,7 +4,7 @@ if(TARGET trigrasp_python)
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python_pytest PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TRIGRASP_BIN=$<TARGET_FILE:trigrasp>;TRIGRASP_SOURCE_DIR=${TRIGRASP_SOURCE_ROOT}")
-  # scripts/test --sanitize (issue 9): an ASan-built module loaded into /usr/bin/python3 needs the
+  # scripts/test --sanitize: an ASan-built module loaded into /usr/bin/python3 needs the
   # ASan runtime first, and libstdc++ preloaded with it (else ASan's __cxa_throw interceptor
   # aborts on the first C++ exception). Leak checking is off for this one test: CPython does not
   # free its own allocations at exit, so LSan would report the interpreter, not trigrasp.

@@ -31,6 +31,9 @@ if(TRIGRASP_SANITIZE)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=address,undefined)
+  # libstdc++'s checked operator[], front(), back(), ...: an out-of-range index aborts the test
+  # instead of reading a neighbour's memory that ASan may not see as invalid.
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
 endif()
 if(TRIGRASP_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
@@ -42,6 +45,7 @@ if(TRIGRASP_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
 endif()
 
 # ---- Dependencies (all from Debian 12 packages; see scripts/setup) ----

@@ -412,25 +412,49 @@ int ClassRank(const Shape& s) {
   return 3;
 }
 
-void Choose(FitResult* r, const FitOptions& options) {
-  double top = -1;
-  for (const auto& c : r->candidates) top = std::max(top, c.fit_score);
+// Every class is admissible but a frustum that tapers by less than min_cone_taper.
+bool Admissible(const FitCandidate& c, const FitOptions& options) {
+  const auto* k = std::get_if<Cone>(&c.primitive.shape);
+  return k == nullptr ||
+         (k->bottom_radius - k->top_radius) / k->bottom_radius >= options.min_cone_taper;
+}
+
+// The simplest admissible candidate scoring at least `floor` (-1 if none).
+int SimplestAdmissibleAbove(const std::vector<FitCandidate>& candidates, double floor,
+                            const FitOptions& options) {
   int chosen = -1;
-  for (size_t i = 0; i < r->candidates.size(); ++i) {
-    const auto& c = r->candidates[i];
-    if (c.fit_score < top - options.parsimony_margin) continue;
-    if (const auto* k = std::get_if<Cone>(&c.primitive.shape)) {
-      const double taper = (k->bottom_radius - k->top_radius) / k->bottom_radius;
-      if (taper < options.min_cone_taper) continue;
-    }
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const FitCandidate& c = candidates[i];
+    if (!(c.fit_score >= floor) || !Admissible(c, options)) continue;
     if (chosen < 0 ||
-        ClassRank(c.primitive.shape) < ClassRank(r->candidates[chosen].primitive.shape)) {
+        ClassRank(c.primitive.shape) < ClassRank(candidates[chosen].primitive.shape)) {
       chosen = static_cast<int>(i);
     }
   }
+  return chosen;
+}
+
+void Choose(FitResult* r, const FitOptions& options) {
+  const auto& candidates = r->candidates;
+  double top = -std::numeric_limits<double>::infinity(), top_admissible = top;
+  for (const auto& c : candidates) {
+    top = std::max(top, c.fit_score);
+    if (Admissible(c, options)) top_admissible = std::max(top_admissible, c.fit_score);
+  }
+  int chosen = SimplestAdmissibleAbove(candidates, top - options.parsimony_margin, options);
+  // Nothing admissible near the top: the best fit is a frustum that does not taper. Choose among
+  // the admissible classes by the same rule, relative to the best of them.
+  if (chosen < 0) {
+    chosen =
+        SimplestAdmissibleAbove(candidates, top_admissible - options.parsimony_margin, options);
+  }
+  // Box, sphere and cylinder are always admissible; only non-finite scores can leave none.
+  if (chosen < 0) {
+    throw std::invalid_argument("FitPrimitive: no candidate has a finite fit score");
+  }
   r->best_index = chosen;
-  r->best = r->candidates[chosen].primitive;
-  r->fit_score = r->candidates[chosen].fit_score;
+  r->best = candidates[chosen].primitive;
+  r->fit_score = candidates[chosen].fit_score;
 }
 
 void CheckOptions(const FitOptions& options) {

@@ -37,12 +37,14 @@ struct FitResult {
 
 /// Options of FitPrimitive().
 struct FitOptions {
-  /// Parsimony: the chosen class is the simplest (sphere < cylinder < box < cone) whose fit_score
-  /// is within this margin of the best score, so a cylinder is not reported as a cone with equal
-  /// radii, nor a ball as a cube-like box.
+  /// Parsimony: the chosen class is the simplest admissible one (sphere < cylinder < box < cone)
+  /// whose fit_score is within this margin of the best score, so a cylinder is not reported as a
+  /// cone with equal radii, nor a ball as a cube-like box. When no admissible class is that close
+  /// (the best fit is a frustum that does not taper, e.g. a near-cylindrical cup), the same rule
+  /// applies relative to the best admissible score.
   double parsimony_margin = 0.03;
-  /// A frustum is only chosen when it tapers: (bottom_radius - top_radius) / bottom_radius >= this
-  /// (a can with rims fits a frustum marginally better than a cylinder but is a cylinder).
+  /// A frustum is admissible only when it tapers: (bottom_radius - top_radius) / bottom_radius >=
+  /// this (a can with rims fits a frustum marginally better than a cylinder but is a cylinder).
   double min_cone_taper = 0.2;
   /// Surface samples per candidate for rms_distance.
   int surface_samples = 1500;

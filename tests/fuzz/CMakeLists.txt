@@ -38,6 +38,7 @@ foreach(ext obj stl ply)
 endforeach()
 trigrasp_fuzz_target(primitive_spec ${TRIGRASP_FUZZ_DIR}/primitive_spec_fuzzer.cc
   DEPS trigrasp::meshes)
+trigrasp_fuzz_target(fit ${TRIGRASP_FUZZ_DIR}/fit_fuzzer.cc DEPS trigrasp::meshes)
 
 trigrasp_fuzz_target(hand ${TRIGRASP_FUZZ_DIR}/hand_fuzzer.cc DEPS trigrasp::kinematics)
 

@@ -117,6 +117,15 @@ for i, s in enumerate(["box:0.06,0.04,0.2", "sphere:0.035", "cylinder:0.03,0.12"
                        "sphere:-1", "box:1e308,1e308,1e308", "sphere:inf", "cylinder:nan,1"]):
     put("primitive_spec", "spec_%02d.txt" % i, s)
 
+# Fitting (fit_fuzzer.cc reads the bytes as parameters): one seed per mesh kind (frustum, cup,
+# cup stack, thin shell, revolution profile, noisy primitive) with mid-range parameters, and a
+# frustum tapering by 10 % (below FitOptions::min_cone_taper).
+KINDS = ["frustum", "cup", "cup_stack", "thin_shell", "revolution", "noisy_primitive"]
+for kind, name in enumerate(KINDS):
+    put("fit", "%d_%s.bin" % (kind, name), bytes([kind, 24]) + bytes([0x80] * 64))
+put("fit", "0_frustum_taper_10_percent.bin", bytes([0, 32, 0x80, 0, 0x80, 0, 0, 0x40, 0]) +
+    bytes([0x80] * 40))
+
 # Quality requests (contract §5).
 def contacts(n, r=0.05):
     out = []

@@ -10,6 +10,7 @@
 #include <regex>
 #include <string>
 
+#include "meshes/internal/revolution.h"
 #include "meshes/object_model.h"
 #include "tests/meshes/test_util.h"
 
@@ -122,6 +123,85 @@ TEST(FitPrimitiveTest, ClassifiesNoisyRoundedShapes) {
       const FitResult r = FitPrimitive(TransformMesh(Deformed(kind, s, rng), truth.X_OP));
       EXPECT_EQ(PrimitiveName(r.best.shape), expected[kind]) << s.transpose();
     }
+  }
+}
+
+double Taper(const Cone& k) { return (k.bottom_radius - k.top_radius) / k.bottom_radius; }
+
+// The choice is one of the candidates, admissible, and the simplest admissible class within the
+// parsimony margin of the best admissible score (FitOptions).
+void ExpectConsistentChoice(const FitResult& r, const FitOptions& options = {}) {
+  ASSERT_EQ(r.candidates.size(), 4u);
+  ASSERT_GE(r.best_index, 0);
+  ASSERT_LT(r.best_index, 4);
+  const FitCandidate& chosen = r.candidates[r.best_index];
+  EXPECT_EQ(r.best.shape.index(), chosen.primitive.shape.index());
+  EXPECT_EQ(r.fit_score, chosen.fit_score);
+  if (const auto* k = std::get_if<Cone>(&chosen.primitive.shape)) {
+    EXPECT_GE(Taper(*k), options.min_cone_taper);
+  }
+  double best_admissible = 0;
+  for (const auto& c : r.candidates) {
+    const auto* k = std::get_if<Cone>(&c.primitive.shape);
+    if (k == nullptr || Taper(*k) >= options.min_cone_taper) {
+      best_admissible = std::max(best_admissible, c.fit_score);
+    }
+  }
+  EXPECT_GE(chosen.fit_score, best_admissible - options.parsimony_margin);
+}
+
+// A frustum tapering by 10 % (under min_cone_taper = 20 %): its own cone candidate is the best by
+// far, and every admissible class is outside the parsimony margin of it (the enclosing cylinder
+// has volume ratio (1 + 0.9 + 0.81) / 3 = 0.903, the box pi/4 of that), so the choice falls back
+// to the best admissible class: the cylinder of the bottom radius and the full height.
+TEST(FitPrimitiveTest, FrustumThatDoesNotTaperFallsBackToTheCylinder) {
+  const Cone truth{0.04, 0.036, 0.1};
+  const FitResult r = FitPrimitive(Tessellate(Primitive{truth}, 64));
+  ExpectConsistentChoice(r);
+  // The case this test is about: the top score is a cone that is not admissible.
+  const auto& cone = r.candidates[3];
+  ASSERT_TRUE(std::holds_alternative<Cone>(cone.primitive.shape));
+  EXPECT_LT(Taper(std::get<Cone>(cone.primitive.shape)), 0.2);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(r.candidates[i].fit_score, cone.fit_score - 0.03);
+  ASSERT_TRUE(std::holds_alternative<Cylinder>(r.best.shape)) << PrimitiveName(r.best.shape);
+  // Tessellation vertices lie on the bottom circle: the minimum enclosing circle is exact.
+  EXPECT_NEAR(std::get<Cylinder>(r.best.shape).radius, truth.bottom_radius, 1e-9);
+  EXPECT_NEAR(std::get<Cylinder>(r.best.shape).height, truth.height, 1e-9);
+  // Hull of the 64-gon frustum over the cylinder: 0.903 times the polygon-to-circle area ratio
+  // (64 / 2pi) sin(2pi / 64) = 0.99839.
+  const double ratio = (1 + 0.9 + 0.81) / 3 * 64 / (2 * M_PI) * std::sin(2 * M_PI / 64);
+  EXPECT_NEAR(r.candidates[r.best_index].volume_ratio, ratio, 1e-6);
+}
+
+// A closed thin-walled cup (outer wall, rim, inner wall, inner bottom), axis z, bottom at z0.
+TriangleMesh CupShell(double r_bottom, double r_top, double height, double wall, double z0) {
+  const double slope = (r_top - r_bottom) / height;
+  TriangleMesh m = internal::RevolveProfile({{0, z0},
+                                             {r_bottom, z0},
+                                             {r_top, z0 + height},
+                                             {r_top - wall, z0 + height},
+                                             {r_bottom - wall + slope * wall, z0 + wall},
+                                             {0, z0 + wall}},
+                                            64);
+  if (ComputeMassProperties(m, true).volume < 0) m.triangles.row(1).swap(m.triangles.row(2));
+  return m;
+}
+
+// Stacked paper cups (a scan of a cup stack): nested thin shells, each widening by 12 % towards
+// its rim. The stack's best fit is a frustum that does not taper enough to be admissible.
+TEST(FitPrimitiveTest, StackedCupsChooseAnAdmissibleClass) {
+  for (int cups = 1; cups <= 4; ++cups) {
+    TriangleMesh stack;
+    for (int i = 0; i < cups; ++i)
+      AppendMesh(CupShell(0.03, 0.034, 0.09, 0.002, 0.012 * i), &stack);
+    const FitResult r = FitPrimitive(stack);
+    SCOPED_TRACE(cups);
+    ExpectConsistentChoice(r);
+    // The case this test is about: the best score is a frustum tapering by under 20 %.
+    const auto& cone = std::get<Cone>(r.candidates[3].primitive.shape);
+    EXPECT_LT(Taper(cone), 0.2);
+    for (int i = 0; i < 3; ++i) EXPECT_LT(r.candidates[i].fit_score, r.candidates[3].fit_score);
+    EXPECT_EQ(PrimitiveName(r.best.shape), "cylinder");
   }
 }
 

@@ -30,12 +30,15 @@ palm_supported_pinch; cylinder: all four; cone: spherical, palm_supported_pinch.
 --grasp-type takes one name or a comma-separated list (tried in that order).
 Output (contract §7): {"status", "message", "object", "hand", "planner", "settings",
 "grasp": {"type", "preform", "wrist_pose", "joints", "contacts", "quality",
-"max_penetration_m", "max_reach_error_m"} or null, "stats"}.
+"max_penetration_m", "max_reach_error_m"} or null, "stats"}; with --num-grasps K also
+"grasps": [up to K such grasps, best first, pairwise diverse: another grasp type, or the wrist
+>= 1 cm or >= 15 deg from every kept grasp of its type] and "grasp" = grasps[0].
 Exit codes: 0 grasp found, 1 no acceptable grasp (JSON still written, "message" says why),
 2 bad input.
 Examples:
   trigrasp plan meshes/data/ycb/005_tomato_soup_can.obj --out grasp.json --html grasp.html
-  trigrasp plan box:0.06,0.04,0.2 --planner random --seed 3 --grasp-type pinch)";
+  trigrasp plan box:0.06,0.04,0.2 --planner random --seed 3 --grasp-type pinch
+  trigrasp plan 013_apple --planner random --num-grasps 16 --out apple_set.json)";
 
 struct PlanArgs {
   bool quiet = false;
@@ -48,6 +51,8 @@ struct PlanArgs {
   double time_limit_ms = 0;
   long max_evaluations = 0;
   std::uint64_t seed = 1;
+  int num_grasps = 1;
+  bool num_grasps_given = false;  // then the JSON has the "grasps" array, also for K = 1
   bool table = false;
   std::string out;
   std::string html;
@@ -69,7 +74,8 @@ std::string WithFlagNames(const std::string& message) {
       {"friction: ", "--friction: "},
       {"cone_edges: ", "--cone-edges: "},
       {"time_limit_ms: ", "--time-limit-ms: "},
-      {"max_evaluations: ", "--max-evaluations: "}};
+      {"max_evaluations: ", "--max-evaluations: "},
+      {"num_grasps: ", "--num-grasps: "}};
   for (const auto& [field, flag] : kFlags) {
     if (message.rfind(field, 0) == 0) return flag + message.substr(std::strlen(field));
   }
@@ -99,9 +105,11 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
   request.budget.time_limit_ms = a.time_limit_ms;
   request.budget.max_evaluations = a.max_evaluations;
   request.seed = a.seed;
+  request.num_grasps = a.num_grasps;
 
   const planning::PlanResult result = planning::Plan(request, options);
-  const nlohmann::json plan = json::PlanToJson(request, options, result, a.hand);
+  const nlohmann::json plan =
+      json::PlanToJson(request, options, result, a.hand, /*grasp_set=*/a.num_grasps_given);
   WriteOutput(a.out, json::Dump(plan));
   if (!a.html.empty()) WriteOutput(a.html, json::GraspPageHtml(plan, object, &hand));
   code->value = result.status == planning::PlanStatus::kSuccess ? 0 : 1;
@@ -127,6 +135,9 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
                   "Budget of quality evaluations, 0 = none")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Random seed (same seed, same answer)")->capture_default_str();
+  CLI::Option* num_grasps = cmd->add_option(
+      "--num-grasps", a->num_grasps,
+      "K: the K best accepted grasps, diverse (\"grasps\" in the JSON, best first)");
   cmd->add_flag("--table", a->table,
                 "The object rests on the plane z = min z of the mesh; the hand stays above it");
   cmd->add_option("--out", a->out, "Write the JSON here (atomically) instead of stdout");
@@ -142,7 +153,8 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "No progress lines on stderr (shown only on a terminal)");
   cmd->footer(kPlanFooter);
-  cmd->callback([a, code]() {
+  cmd->callback([a, code, num_grasps]() {
+    a->num_grasps_given = num_grasps->count() > 0;
     try {
       Progress(a->quiet,
                "planning " + a->object + " with " + a->hand + " (" + a->planner + " planner)...");

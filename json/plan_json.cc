@@ -1,6 +1,7 @@
 #include "json/plan_json.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "json/meshes_json.h"
 #include "json/output.h"
@@ -90,7 +91,9 @@ nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
 
 nlohmann::json PlanToJson(const planning::PlanRequest& request,
                           const planning::PlannerOptions& options,
-                          const planning::PlanResult& result, const std::string& hand_source) {
+                          const planning::PlanResult& result, const std::string& hand_source,
+                          bool grasp_set) {
+  grasp_set = grasp_set || request.num_grasps > 1;
   const meshes::ObjectModel& object = *request.object;
   nlohmann::json j;
   j["status"] = std::string(planning::PlanStatusName(result.status));
@@ -104,6 +107,15 @@ nlohmann::json PlanToJson(const planning::PlanRequest& request,
   j["settings"] = PlanSettingsToJson(request, options);
   j["grasp"] =
       result.grasp ? PlannedGraspToJson(*result.grasp, *request.hand) : nlohmann::json(nullptr);
+  if (grasp_set) {
+    j["settings"]["num_grasps"] = request.num_grasps;
+    j["settings"]["diversity_min_position_m"] = request.diversity.min_position_m;
+    j["settings"]["diversity_min_angle_deg"] = request.diversity.min_angle_rad * 180.0 / M_PI;
+    j["grasps"] = nlohmann::json::array();
+    for (const planning::PlannedGrasp& g : result.grasps) {
+      j["grasps"].push_back(PlannedGraspToJson(g, *request.hand));
+    }
+  }
   j["stats"] = {{"time_ms", JsonNumber(result.stats.time_ms)},
                 {"quality_evaluations", result.stats.quality_evaluations},
                 {"solver_iterations", result.stats.solver_iterations},

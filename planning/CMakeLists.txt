@@ -3,6 +3,7 @@
 trigrasp_library(planning
   SOURCES
     acceptance.cc
+    grasp_set.cc
     optimizer.cc
     plan_request.cc
     plan_result.cc

@@ -17,6 +17,7 @@
 #include "kinematics/hand_data.h"
 #include "kinematics/inverse_kinematics.h"
 #include "opt/internal/hand_margin_problem.h"
+#include "planning/grasp_set.h"
 #include "planning/random_planner.h"
 #include "planning/realize.h"
 #include "quality/grasp_quality.h"
@@ -456,7 +457,11 @@ OptimizerResult PlanOptimize(const PlanRequest& request, const OptimizerOptions&
   double best_jn = -1;
   std::string last_reason = "no seed reached the hand stage";
   // Every improvement of the best accepted grasp, for the anytime trace.
+  // With K > 1 every accepted grasp the stages report also goes to the grasp set (the search
+  // itself is not extended for K).
+  GraspCollector set(request.num_grasps, request.diversity);
   auto improved = [&](const PlannedGrasp& g, double jn) {
+    if (request.num_grasps > 1) set.Offer(g);
     if (best && jn <= best_jn) return;
     best = g;
     best_jn = jn;
@@ -691,8 +696,15 @@ OptimizerResult PlanOptimize(const PlanRequest& request, const OptimizerOptions&
   }
   result.summary.hand_stage_ms = MsSince(hand_start);
 
+  if (best && request.num_grasps > 1) {
+    result.plan.grasps =
+        FinalizeGrasps(set.Take(), object, hand, qopt, request.acceptance, &data, &last_reason);
+    if (result.plan.grasps.empty()) best.reset();  // (the best one is in the set)
+  } else if (best) {
+    result.plan.grasps = {*best};
+  }
   if (best) {
-    result.plan.grasp = best;
+    result.plan.grasp = result.plan.grasps.front();
     std::ostringstream msg;
     msg << taxonomy::GraspTypeName(best->type) << " grasp, J = " << best->quality.J;
     return finish(PlanStatus::kSuccess, msg.str());

@@ -48,6 +48,8 @@ bool PlanRequest::IsValid(std::string* error) const {
   if (!quality.IsValid(&sub)) return fail(sub);
   if (!acceptance.IsValid(&sub)) return fail("acceptance." + sub);
   if (!budget.IsValid(&sub)) return fail(sub);
+  if (num_grasps < 1) return fail("num_grasps: " + std::to_string(num_grasps) + " is less than 1");
+  if (!diversity.IsValid(&sub)) return fail("diversity." + sub);
   if (std::string why = DisallowedGraspType(grasp_types, virtual_primitive.shape); !why.empty()) {
     return fail(why);
   }

@@ -13,6 +13,7 @@
 #include "meshes/object_model.h"
 #include "meshes/primitives.h"
 #include "planning/acceptance.h"
+#include "planning/grasp_set.h"
 #include "planning/plan_result.h"
 #include "quality/contact.h"
 #include "taxonomy/grasp_type.h"
@@ -48,6 +49,11 @@ struct PlanRequest {
   AcceptanceOptions acceptance;
   Budget budget;
   std::uint64_t seed = 1;  ///< Random stream of the planner; same seed, same answer.
+  /// K: how many accepted grasps to return (a grasp set, best first; planning/grasp_set.h). With
+  /// K > 1 the planners keep searching after the first good grasp, until they hold K or their
+  /// budget ends (the random planner: max_rounds per requested grasp).
+  int num_grasps = 1;
+  DiversityOptions diversity;  ///< When two grasps of the set count as the same one.
   /// Called (on the planning thread) each time the best accepted grasp improves: the anytime
   /// trace. Empty = not called.
   std::function<void(const PlanProgress&)> on_progress;

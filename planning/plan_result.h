@@ -71,7 +71,9 @@ struct PlanStats {
 /// Result of a planner.
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoForceClosure;
-  std::optional<PlannedGrasp> grasp;  ///< Set when status == kSuccess.
+  std::optional<PlannedGrasp> grasp;  ///< Set when status == kSuccess: grasps.front().
+  /// The grasp set (PlanRequest::num_grasps at most), best first; empty unless kSuccess.
+  std::vector<PlannedGrasp> grasps;
   PlanStats stats;
   std::string message;  ///< Why, in one line (always set; on success a short summary).
 };

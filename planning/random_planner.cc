@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "kinematics/hand_data.h"
+#include "planning/grasp_set.h"
 #include "planning/realize.h"
 #include "quality/ray_shooting.h"
 
@@ -91,8 +92,11 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   bool any_force_closure = false;
   bool any_contacts = false;
   std::string last_rejection;
-  std::optional<PlannedGrasp> fallback;  // best accepted grasp with J below the threshold
-  std::optional<PlannedGrasp> found;
+  // Every accepted grasp goes to the set; the search ends when it holds K grasps with
+  // J >= j_threshold (K = 1: the first such grasp, the paper's Step 5), or the budget ends.
+  GraspCollector set(request.num_grasps, request.diversity);
+  auto done = [&]() { return set.full() && set.grasps().back().quality.J >= options.j_threshold; };
+  const long max_rounds = static_cast<long>(options.max_rounds) * request.num_grasps;
   double best_accepted_jn = -std::numeric_limits<double>::infinity();
 
   auto budget_left = [&]() {
@@ -105,8 +109,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
 
   taxonomy::PreformContacts contacts;
   std::array<quality::Contact, taxonomy::kMaxPreformContacts> qc;
-  for (int round = 0; round < options.max_rounds && !found && budget_left(); ++round) {
-    for (std::size_t ti = 0; ti < types.size() && !found && budget_left(); ++ti) {
+  for (long round = 0; round < max_rounds && !done() && budget_left(); ++round) {
+    for (std::size_t ti = 0; ti < types.size() && !done() && budget_left(); ++ti) {
       // Step 2: a random variant and a random theta within the bounds.
       const std::vector<taxonomy::Preform>& variants = preforms[ti];
       const taxonomy::Preform& preform = variants[std::min<std::size_t>(
@@ -157,18 +161,13 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
             StoreAcceptanceMeasures(report, &g);
             if (report.accepted) {
               score = rs.J_normalized;
-              if (request.on_progress && (!fallback || rs.J_normalized > best_accepted_jn)) {
+              if (request.on_progress && (set.size() == 0 || rs.J_normalized > best_accepted_jn)) {
                 request.on_progress(
                     PlanProgress{ElapsedMs(start), result.stats.quality_evaluations, rs.J});
               }
               best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
-              if (rs.J >= options.j_threshold) {
-                found = std::move(g);
-                break;
-              }
-              if (!fallback || rs.J_normalized > fallback->quality.J_normalized) {
-                fallback = std::move(g);
-              }
+              set.Offer(std::move(g));
+              if (rs.J >= options.j_threshold) break;  // this chain is done
               last_rejection = "J below the threshold";
             } else {
               score = rs.J_normalized - 1.0;
@@ -184,19 +183,23 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
     }
   }
 
-  if (!found && fallback) found = std::move(fallback);
-  if (found) {
-    // The reported quality: the full evaluation (with epsilon, volume) of the final contacts.
-    found->quality = ReportedQuality(object, *found, request.quality);
-    // The loop's check bounds penetrations within the limit only; report the exact measures.
-    AcceptanceOptions exact = search_acceptance;
-    exact.exact_penetration = true;
-    StoreAcceptanceMeasures(CheckAcceptance(object, hand, *found, exact, &data), &*found);
+  // The reported quality (the full evaluation, with epsilon and volume, of the final contacts)
+  // and exact acceptance measures: the loop's check bounds penetrations within the limit only.
+  result.grasps = FinalizeGrasps(set.Take(), object, hand, request.quality, request.acceptance,
+                                 &data, &last_rejection);
+  if (!result.grasps.empty()) {
+    const PlannedGrasp& best = result.grasps.front();
     result.status = PlanStatus::kSuccess;
-    result.message = std::string(taxonomy::GraspTypeName(found->type)) + " grasp accepted" +
-                     Format(" (J = %.4g) after %.0f quality evaluations", found->quality.J,
-                            static_cast<double>(result.stats.quality_evaluations));
-    result.grasp = std::move(found);
+    result.message =
+        (request.num_grasps == 1
+             ? std::string(taxonomy::GraspTypeName(best.type)) + " grasp accepted" +
+                   Format(" (J = %.4g)", best.quality.J)
+             : Format("%.0f grasps accepted", static_cast<double>(result.grasps.size())) +
+                   " (best: " + std::string(taxonomy::GraspTypeName(best.type)) +
+                   Format(", J = %.4g)", best.quality.J)) +
+        Format(" after %.0f quality evaluations",
+               static_cast<double>(result.stats.quality_evaluations));
+    result.grasp = best;
   } else if (time_out) {
     result.status = PlanStatus::kTimeLimit;
     result.message =

@@ -155,11 +155,15 @@ struct Plan {
   json j;
 };
 
-/// The planned grasp of a Plan, viewed through it (keeps the Plan alive).
+/// Grasp `index` of a Plan's grasp set (0: the best, `grasp`), viewed through it (keeps the
+/// Plan alive).
 struct Grasp {
   std::shared_ptr<const Plan> plan;
-  const planning::PlannedGrasp& g() const { return *plan->result.grasp; }
-  const json& j() const { return plan->j["grasp"]; }
+  size_t index = 0;
+  const planning::PlannedGrasp& g() const {
+    return index == 0 ? *plan->result.grasp : plan->result.grasps[index];
+  }
+  const json& j() const { return index == 0 ? plan->j["grasp"] : plan->j["grasps"][index]; }
 };
 
 meshes::ObjectModel ObjectFrom(const py::object& o) {
@@ -190,8 +194,8 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
                                     const std::string& planner, const py::object& grasp_type,
                                     double friction, int cone_edges, double time_limit_ms,
                                     long max_evaluations, std::uint64_t seed, bool table,
-                                    int trials, int rounds, double perturbation,
-                                    double j_threshold) {
+                                    int trials, int rounds, double perturbation, double j_threshold,
+                                    const py::object& num_grasps) {
   planning::PlannerOptions options;
   options.planner = planning::PlannerKindFromName(planner);
   options.random.trials_per_type = trials;
@@ -217,11 +221,13 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
   request.budget.time_limit_ms = time_limit_ms;
   request.budget.max_evaluations = max_evaluations;
   request.seed = seed;
+  if (!num_grasps.is_none()) request.num_grasps = num_grasps.cast<int>();
   {
     py::gil_scoped_release release;  // planning is pure C++; let other Python threads run
     plan->result = planning::Plan(request, options);
   }
-  plan->j = trigrasp::json::PlanToJson(request, options, plan->result, hand_name);
+  plan->j = trigrasp::json::PlanToJson(request, options, plan->result, hand_name,
+                                       /*grasp_set=*/!num_grasps.is_none());
   return plan;
 }
 
@@ -433,6 +439,14 @@ PYBIND11_MODULE(trigrasp, m) {
                                if (!p->result.grasp) return py::none();
                                return py::cast(Grasp{p});
                              })
+      .def_property_readonly(
+          "grasps",
+          [](const std::shared_ptr<Plan>& p) {
+            py::list out;
+            for (size_t i = 0; i < p->result.grasps.size(); ++i) out.append(Grasp{p, i});
+            return out;
+          },
+          "the grasp set, best first (num_grasps of them at most; [grasp] without num_grasps)")
       .def_property_readonly("stats", [](const Plan& p) { return ToPython(p.j["stats"]); })
       .def_property_readonly("object", [](const Plan& p) { return p.object; })
       .def_property_readonly("hand", [](const Plan& p) { return p.hand; })
@@ -455,21 +469,23 @@ PYBIND11_MODULE(trigrasp, m) {
       [](const py::object& object, const py::object& hand, const std::string& planner,
          const py::object& grasp_type, double friction, int cone_edges, double time_limit_ms,
          long max_evaluations, std::uint64_t seed, bool table, int trials, int rounds,
-         double perturbation, double j_threshold) {
-        return std::const_pointer_cast<Plan>(
-            RunPlan(object, hand, planner, grasp_type, friction, cone_edges, time_limit_ms,
-                    max_evaluations, seed, table, trials, rounds, perturbation, j_threshold));
+         double perturbation, double j_threshold, const py::object& num_grasps) {
+        return std::const_pointer_cast<Plan>(RunPlan(
+            object, hand, planner, grasp_type, friction, cone_edges, time_limit_ms, max_evaluations,
+            seed, table, trials, rounds, perturbation, j_threshold, num_grasps));
       },
       py::arg("object"), py::arg("hand") = "barrett8", py::arg("planner") = "optimize",
       py::arg("grasp_type") = py::none(), py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
       py::arg("time_limit_ms") = 0.0, py::arg("max_evaluations") = 0, py::arg("seed") = 1,
       py::arg("table") = false, py::arg("trials") = 20, py::arg("rounds") = 10,
       py::arg("perturbation") = 0.05, py::arg("j_threshold") = 0.1,
+      py::arg("num_grasps") = py::none(),
       "The best grasp of an object (`trigrasp plan`, same options and JSON). object: an Object\n"
       "or a source string; hand: a Hand or a name/path; grasp_type: None (all the taxonomy\n"
       "allows), a name, a comma list or a list of names. trials/rounds/perturbation/j_threshold\n"
       "configure planner='random'. 0 for time_limit_ms / max_evaluations = the planner's\n"
-      "default / no limit.");
+      "default / no limit. num_grasps=K: the K best diverse grasps (Plan.grasps, best first;\n"
+      "`trigrasp plan --num-grasps K`).");
 
   // Viewer page.
   m.def(

@@ -4,6 +4,8 @@
 trigrasp_test(planning_plan_request_test SOURCES plan_request_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_planner_test SOURCES planner_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_acceptance_test SOURCES acceptance_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_grasp_set_test SOURCES grasp_set_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_grasp_set_plan_test SOURCES grasp_set_plan_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_random_planner_test SOURCES random_planner_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_random_planner_concurrency_test SOURCES random_planner_concurrency_test.cc
   DEPS trigrasp::planning)

@@ -18,6 +18,13 @@ def run_cli(*args, stdin=None):
     return r.returncode, r.stdout, r.stderr
 
 
+def without_timing(d):
+    """A plan document without stats.time_ms (the only field that differs between two runs)."""
+    d = json.loads(json.dumps(d))
+    d["stats"].pop("time_ms")
+    return d
+
+
 def cli_json(*args, stdin=None):
     code, out, err = run_cli(*args, stdin=stdin)
     assert code in (0, 1), err

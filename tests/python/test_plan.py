@@ -7,16 +7,10 @@ import numpy as np
 import pytest
 
 import trigrasp
-from conftest import run_cli
+from conftest import run_cli, without_timing
 
 # A deterministic budget (evaluations, not wall time): the same answer on any machine load.
 RANDOM = dict(planner="random", seed=3, max_evaluations=400)
-
-
-def without_timing(d):
-    d = json.loads(json.dumps(d))
-    d["stats"].pop("time_ms")
-    return d
 
 
 @pytest.fixture(scope="module")

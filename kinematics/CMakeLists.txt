@@ -5,10 +5,8 @@ set(TRIGRASP_KINEMATICS_SOURCES
   inverse_kinematics.cc
   hand_collision.cc
   internal/convex_hull.cc
-  internal/mesh_io.cc
 )
 trigrasp_library(kinematics
   SOURCES ${TRIGRASP_KINEMATICS_SOURCES}
   DEPS Eigen3::Eigen trigrasp::meshes
-  PRIVATE_DEPS trigrasp::math urdfdom::urdfdom_model Qhull::qhullcpp Qhull::qhull_r assimp::assimp
-               nlohmann_json::nlohmann_json fcl)
+  PRIVATE_DEPS trigrasp::math urdfdom::urdfdom_model nlohmann_json::nlohmann_json fcl)

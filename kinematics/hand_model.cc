@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "kinematics/internal/convex_hull.h"
-#include "kinematics/internal/mesh_io.h"
+#include "meshes/triangle_mesh.h"
 
 namespace trigrasp::kinematics {
 
@@ -314,7 +314,7 @@ void HandModelBuilder::LoadUrdf() {
         const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
         std::filesystem::path mp(mesh.filename);
         if (mp.is_relative()) mp = dir / mp;
-        v = internal::LoadMeshVertices(mp.string());
+        v = meshes::LoadMeshVertices(mp.string());
         const Eigen::Vector3d s(mesh.scale.x, mesh.scale.y, mesh.scale.z);
         v = s.asDiagonal() * v;
       } else {

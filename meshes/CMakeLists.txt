@@ -1,25 +1,26 @@
-# trigrasp::meshes — objects: loading, primitives, ray casting, signed distance, fitting, collision.
+# trigrasp::meshes — objects: loading, primitives, convex hulls, ray casting, signed distance, fitting.
 trigrasp_library(meshes
   SOURCES
     triangle_mesh.cc
+    mesh_io.cc
     mesh_analysis.cc
     primitives.cc
     ray_cast.cc
     signed_distance.cc
     object_model.cc
     procedural.cc
-    collision.cc
+    convex_hull.cc
     primitive_fit.cc
     internal/embree_scene.cc
     internal/geometry.cc
     internal/normals.cc
+    internal/ply_check.cc
     internal/revolution.cc
   DEPS
     Eigen3::Eigen
   PRIVATE_DEPS
     assimp::assimp
     embree
-    fcl
     Qhull::qhullcpp
     Qhull::qhull_r
 )

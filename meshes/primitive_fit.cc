@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "meshes/convex_hull.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/object_model.h"
 #include "meshes/signed_distance.h"
@@ -49,7 +50,7 @@ FitInput PrepareInput(const TriangleMesh& mesh) {
   for (int i = 0, j = 0; i < mesh.num_vertices(); ++i)
     if (used[i]) pts.col(j++) = mesh.vertices.col(i);
   FitInput in;
-  in.hull = internal::ConvexHull(pts, "FitPrimitive");
+  in.hull = ComputeConvexHull(pts, "FitPrimitive").mesh;
   const MeshMassProperties mp = ComputeMassProperties(in.hull, true);
   in.hull_volume = mp.volume;
   if (!(in.hull_volume > 0)) throw std::invalid_argument("FitPrimitive: the mesh has no volume");

@@ -69,6 +69,16 @@ struct MeshLoadReport {
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options = {},
                       MeshLoadReport* report = nullptr);
 
+/// @brief Every vertex of a mesh file as stored (3 x V, file units, no unit check), for geometry
+/// whose triangles are not needed (a hand link's convex collision hull).
+///
+/// A binary STL (recognised by its size, 84 + 50 n bytes with n > 0, whatever its header says)
+/// gives its facet corners, three per facet in file order; any other file goes through assimp
+/// (COLLADA, OBJ, PLY, ASCII STL, ...) with every node transform applied.
+/// @throws std::invalid_argument naming the file when it cannot be read or parsed, has no vertex,
+///   or has a non-finite coordinate.
+Eigen::Matrix3Xd LoadMeshVertices(const std::string& path);
+
 /// @brief Topology and defect analysis: boundary / non-manifold / inconsistent edges, shells and
 /// self-intersections (BVH over triangle boxes, exact segment-triangle crossing tests; triangles
 /// sharing a vertex index are never counted, nor pairs that only touch). O(T log T) typically.

@@ -1,12 +1,5 @@
 #include "kinematics/internal/convex_hull.h"
 
-#include <libqhullcpp/Qhull.h>
-#include <libqhullcpp/QhullError.h>
-#include <libqhullcpp/QhullFacet.h>
-#include <libqhullcpp/QhullFacetList.h>
-#include <libqhullcpp/QhullVertex.h>
-#include <libqhullcpp/QhullVertexSet.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,6 +11,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "meshes/convex_hull.h"
 
 namespace trigrasp::kinematics::internal {
 
@@ -36,10 +31,6 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
     }
   }
   LinkHull hull;
-  std::vector<std::array<int, 3>> tris;
-  std::vector<Eigen::Vector4d> planes;
-  std::map<int, int> vertex_index;  // qhull point id -> hull vertex index
-  std::vector<Eigen::Vector3d> verts;
   // Mesh files repeat every vertex once per triangle corner: drop exact duplicates first
   // (Qhull is several times slower on them).
   std::vector<std::array<double, 3>> unique(points.cols());
@@ -49,46 +40,19 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
   std::sort(unique.begin(), unique.end());
   unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
   if (unique.size() < 4) throw std::invalid_argument(what + ": fewer than 4 distinct points");
-  const Eigen::Map<const Eigen::Matrix3Xd> input(unique[0].data(), 3,
-                                                 static_cast<Eigen::Index>(unique.size()));
-  try {
-    orgQhull::Qhull qh;
-    qh.runQhull("", 3, static_cast<int>(input.cols()), input.data(), "Qt");
-    for (const orgQhull::QhullFacet& f : qh.facetList()) {
-      if (!f.isGood()) continue;
-      const orgQhull::QhullHyperplane h = f.hyperplane();
-      const Eigen::Vector3d n(h.coordinates()[0], h.coordinates()[1], h.coordinates()[2]);
-      std::array<int, 3> t{};
-      int k = 0;
-      for (const orgQhull::QhullVertex& v : f.vertices()) {
-        if (k >= 3) break;
-        const int id = v.point().id();
-        auto it = vertex_index.find(id);
-        if (it == vertex_index.end()) {
-          it = vertex_index.emplace(id, static_cast<int>(verts.size())).first;
-          verts.push_back(input.col(id));
-        }
-        t[k++] = it->second;
-      }
-      if (k != 3) continue;
-      // Orient counter-clockwise seen from outside (along the outward facet normal).
-      const Eigen::Vector3d e = (verts[t[1]] - verts[t[0]]).cross(verts[t[2]] - verts[t[0]]);
-      if (e.dot(n) < 0) std::swap(t[1], t[2]);
-      tris.push_back(t);
-      planes.emplace_back(n.x(), n.y(), n.z(), h.offset());
-    }
-  } catch (const orgQhull::QhullError& e) {
-    throw std::invalid_argument(what + ": convex hull failed (" + e.what() + ")");
+  const meshes::ConvexHull qhull =
+      meshes::ComputeConvexHull(Eigen::Map<const Eigen::Matrix3Xd>(
+                                    unique[0].data(), 3, static_cast<Eigen::Index>(unique.size())),
+                                what);
+  std::vector<Eigen::Vector3d> verts(qhull.mesh.num_vertices());
+  for (int i = 0; i < qhull.mesh.num_vertices(); ++i) verts[i] = qhull.mesh.vertices.col(i);
+  std::vector<std::array<int, 3>> tris(qhull.mesh.num_triangles());
+  for (int t = 0; t < qhull.mesh.num_triangles(); ++t) {
+    tris[t] = {qhull.mesh.triangles(0, t), qhull.mesh.triangles(1, t), qhull.mesh.triangles(2, t)};
   }
-  if (tris.empty()) throw std::invalid_argument(what + ": empty convex hull");
-  hull.vertices.resize(3, verts.size());
-  for (size_t i = 0; i < verts.size(); ++i) hull.vertices.col(i) = verts[i];
-  hull.triangles.resize(3, tris.size());
-  hull.planes.resize(4, planes.size());
-  for (size_t i = 0; i < tris.size(); ++i) {
-    hull.triangles.col(i) = Eigen::Vector3i(tris[i][0], tris[i][1], tris[i][2]);
-    hull.planes.col(i) = planes[i];
-  }
+  hull.planes = qhull.planes;
+  hull.vertices = qhull.mesh.vertices;
+  hull.triangles = qhull.mesh.triangles;
 
   // Samples: vertices, points along each edge, and interior grid points of each triangle. The
   // number of grid points grows with hull area / spacing^2: for a huge link (a URDF written in

@@ -1,11 +1,5 @@
 #include "meshes/internal/geometry.h"
 
-#include <libqhullcpp/Qhull.h>
-#include <libqhullcpp/QhullFacet.h>
-#include <libqhullcpp/QhullFacetList.h>
-#include <libqhullcpp/QhullVertex.h>
-#include <libqhullcpp/QhullVertexSet.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -115,56 +109,6 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
   }
   *feature = TriangleFeature::kFace;
   return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-// ---- Convex hull (Qhull, reentrant C++ interface) ----
-
-TriangleMesh ConvexHull(const Eigen::Matrix3Xd& points, const char* what) {
-  if (points.cols() < 4) {
-    throw std::invalid_argument(std::string(what) + ": convex hull needs at least 4 points, got " +
-                                std::to_string(points.cols()));
-  }
-  orgQhull::Qhull qhull;
-  try {
-    qhull.runQhull("", 3, static_cast<int>(points.cols()), points.data(), "Qt");
-  } catch (const std::exception& e) {
-    // Qhull's message runs over dozens of lines (options, round-off, advice): keep its first.
-    const std::string message = e.what();
-    throw std::invalid_argument(std::string(what) + ": convex hull failed (flat or degenerate " +
-                                "points?): " + message.substr(0, message.find('\n')));
-  }
-  std::vector<int> remap(points.cols(), -1);
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<Eigen::Vector3i> tris;
-  for (const orgQhull::QhullFacet& f : qhull.facetList()) {
-    if (!f.isGood()) continue;
-    const orgQhull::QhullVertexSet vs = f.vertices();
-    if (vs.size() != 3) continue;
-    Eigen::Vector3i tri;
-    int k = 0;
-    for (const orgQhull::QhullVertex& v : vs) {
-      const int id = v.point().id();
-      if (remap[id] < 0) {
-        remap[id] = static_cast<int>(verts.size());
-        verts.push_back(points.col(id));
-      }
-      tri[k++] = remap[id];
-    }
-    const double* h = f.hyperplane().coordinates();
-    const Eigen::Vector3d normal(h[0], h[1], h[2]);
-    const Eigen::Vector3d n = (verts[tri[1]] - verts[tri[0]]).cross(verts[tri[2]] - verts[tri[0]]);
-    if (n.dot(normal) < 0) std::swap(tri[1], tri[2]);
-    tris.push_back(tri);
-  }
-  TriangleMesh hull;
-  hull.vertices.resize(3, static_cast<int>(verts.size()));
-  for (size_t i = 0; i < verts.size(); ++i) hull.vertices.col(i) = verts[i];
-  hull.triangles.resize(3, static_cast<int>(tris.size()));
-  for (size_t i = 0; i < tris.size(); ++i) hull.triangles.col(i) = tris[i];
-  if (hull.num_triangles() < 4) {
-    throw std::invalid_argument(std::string(what) + ": convex hull has no volume");
-  }
-  return hull;
 }
 
 // ---- Minimum enclosing circle / sphere (Welzl, iterative form) ----

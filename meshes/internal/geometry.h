@@ -56,10 +56,6 @@ inline double SquaredDistanceToBox(const Eigen::AlignedBox3d& box, const Eigen::
   return d.squaredNorm();
 }
 
-/// Convex hull (Qhull, triangulated facets, outward): vertices and triangles re-indexed densely.
-/// @throws std::invalid_argument("<what>: ...") when Qhull fails (e.g. flat or < 4 points).
-TriangleMesh ConvexHull(const Eigen::Matrix3Xd& points, const char* what);
-
 /// Minimum enclosing circle of 2-D points (Welzl, deterministic shuffle). Returns centre, radius.
 std::pair<Eigen::Vector2d, double> MinEnclosingCircle(const std::vector<Eigen::Vector2d>& points);
 
@@ -90,7 +86,7 @@ struct SelfIntersectionCount {
 
 /// Default work budget for a mesh of `num_triangles`: kSelfIntersectionWorkPerTriangle per
 /// triangle plus kSelfIntersectionWorkBase. The bundled YCB scans need 24-43 per triangle (see
-/// tests/meshes/self_intersection_budget_reliability_test.cc); the check is quadratic only when
+/// tests/meshes/mesh_analysis_test.cc); the check is quadratic only when
 /// thousands of triangles overlap one another (e.g. a fan of coincident triangles).
 inline constexpr long long kSelfIntersectionWorkPerTriangle = 200;
 inline constexpr long long kSelfIntersectionWorkBase = 1000000;

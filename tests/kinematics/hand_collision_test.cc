@@ -11,9 +11,9 @@
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
-#include "kinematics/internal/mesh_io.h"
 #include "meshes/object_model.h"
 #include "meshes/primitives.h"
+#include "meshes/triangle_mesh.h"
 
 namespace trigrasp::kinematics {
 namespace {
@@ -95,7 +95,7 @@ TEST(HandCollision, TableDistanceMatchesRawMeshVertices) {
   for (const LinkDistance& t : table) {
     const Link& link = m.link(t.link);
     const Eigen::Matrix3Xd v =
-        X * d.X_HL[t.link] * link.X_LV * internal::LoadMeshVertices(link.visual_mesh);
+        X * d.X_HL[t.link] * link.X_LV * meshes::LoadMeshVertices(link.visual_mesh);
     EXPECT_NEAR(t.distance, v.row(2).minCoeff() - 0.05, 1e-12) << link.name;
     EXPECT_NEAR(t.p_link.z() - t.p_other.z(), t.distance, 1e-15);
   }

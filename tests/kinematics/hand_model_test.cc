@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "kinematics/forward_kinematics.h"
-#include "kinematics/internal/mesh_io.h"
+#include "meshes/triangle_mesh.h"
 
 namespace trigrasp::kinematics {
 namespace {
@@ -111,7 +111,7 @@ TEST(HandModel, HullsContainTheirMeshes) {
   for (const Link& link : m.links()) {
     if (link.hull.empty()) continue;
     const Eigen::Matrix3Xd v =
-        link.X_LV * internal::LoadMeshVertices(link.visual_mesh);  // visual = collision here
+        link.X_LV * meshes::LoadMeshVertices(link.visual_mesh);  // visual = collision here
     const Eigen::MatrixXd normals = link.hull.planes.topRows<3>().transpose();
     const Eigen::VectorXd offsets = link.hull.planes.row(3).transpose();
     double worst = -1;

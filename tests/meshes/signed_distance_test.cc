@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "meshes/convex_hull.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/primitives.h"
 #include "meshes/ray_cast.h"
@@ -100,7 +101,7 @@ TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {
       const Eigen::Vector3d unit = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
       points_S.col(k) = X_OS.inverse() * centre_O + 0.025 * std::cbrt(u01(rng)) * unit;
     }
-    const TriangleMesh hull = internal::ConvexHull(points_S, "test hull");
+    const TriangleMesh hull = ComputeConvexHull(points_S, "test hull").mesh;
     const Eigen::Matrix4Xd planes_S = FacePlanes(hull);
     Eigen::AlignedBox3d bounds_O;
     for (int v = 0; v < hull.num_vertices(); ++v) bounds_O.extend(X_OS * hull.vertices.col(v));

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -208,6 +209,42 @@ TEST(LoadMeshTest, BadInputsNameTheFile) {
 
   WriteText(dir.File("garbage.ply"), "this is not a ply file\n");
   ExpectInvalid([&] { LoadMesh(dir.File("garbage.ply")); }, {"garbage.ply"});
+}
+
+// Link collision geometry: every stored vertex, no indexing, no unit check.
+TEST(LoadMeshVerticesTest, BinaryStlGivesEveryFacetCornerInFileOrder) {
+  TempDir dir("verts_stl");
+  WriteText(dir.File("tet.stl"), TetBinaryStl("solid header, binary body"));
+  const Eigen::Matrix3Xd v = LoadMeshVertices(dir.File("tet.stl"));
+  ASSERT_EQ(v.cols(), 12);
+  for (int t = 0; t < 4; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d corner = TetVertex(kTetFaces[t][k]);
+      for (int c = 0; c < 3; ++c) {  // the file's float, widened exactly
+        EXPECT_EQ(v(c, 3 * t + k), static_cast<double>(static_cast<float>(corner[c])));
+      }
+    }
+  }
+}
+
+TEST(LoadMeshVerticesTest, OtherFormatsGoThroughAssimpWithoutUnitCheck) {
+  TempDir dir("verts_assimp");
+  WriteText(dir.File("big.obj"), TetObj(100.0));  // 100 m: LoadMesh would refuse it
+  const Eigen::Matrix3Xd v = LoadMeshVertices(dir.File("big.obj"));
+  ASSERT_GE(v.cols(), 4);
+  // assimp may repeat a vertex per face corner; every one is a tetrahedron corner.
+  for (int i = 0; i < v.cols(); ++i) {
+    double nearest = 1e300;
+    for (int c = 0; c < 4; ++c)
+      nearest = std::min(nearest, (v.col(i) - TetVertex(c, 100.0)).norm());
+    EXPECT_LT(nearest, 1e-12) << v.col(i).transpose();
+  }
+  WriteText(dir.File("ascii.stl"), TetAsciiStl());
+  EXPECT_EQ(LoadMeshVertices(dir.File("ascii.stl")).cols() % 3, 0);
+
+  ExpectInvalid([&] { LoadMeshVertices(dir.File("missing.stl")); }, {"missing.stl", "cannot open"});
+  WriteText(dir.File("garbage.dae"), "not a mesh\n");
+  ExpectInvalid([&] { LoadMeshVertices(dir.File("garbage.dae")); }, {"garbage.dae"});
 }
 
 TEST(LoadMeshTest, UnitCheckAndScale) {

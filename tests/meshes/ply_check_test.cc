@@ -1,7 +1,8 @@
-// The PLY body is walked with the header's layout before assimp reads it (issue 9): assimp 5.2
-// takes list counts as given, and a 351-byte ASCII file whose count token it misread as
-// 74,565,404 took > 120 s and 14 GB in the release build (found by fuzz_mesh_ply). A corrupt or
-// truncated body is now an error naming the file; well-formed ASCII and binary files still load.
+// The PLY checks (meshes/internal/ply_check): the body is walked with the header's layout before
+// assimp reads it. assimp 5.2 takes list counts as given, and a 351-byte ASCII file whose count
+// token it misread as 74,565,404 took > 120 s and 14 GB in the release build (found by
+// fuzz_mesh_ply). A corrupt or truncated body is an error naming the file; well-formed ASCII and
+// binary files load.
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The self-intersection check of AnalyzeMesh has a work budget (issue 9): found by fuzz_mesh_ply,
+// AnalyzeMesh: the self-intersection check has a work budget. Found by fuzz_mesh_ply,
 // a 300-byte PLY with one truncated face of 5005 indices fans into thousands of coincident
 // triangles whose bounding boxes all overlap, and the check was quadratic (> 60 s under ASan).
 // Ordinary meshes keep their exact count; overlapping piles report "at least N".

@@ -11,6 +11,7 @@ trigrasp_library(meshes
     procedural.cc
     convex_hull.cc
     primitive_fit.cc
+    internal/edges.cc
     internal/embree_scene.cc
     internal/geometry.cc
     internal/normals.cc
@@ -23,4 +24,5 @@ trigrasp_library(meshes
     embree
     Qhull::qhullcpp
     Qhull::qhull_r
+    Threads::Threads
 )

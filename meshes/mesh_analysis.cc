@@ -1,11 +1,11 @@
 // AnalyzeMesh: edge topology, shells and self-intersections.
 
 #include <algorithm>
-#include <cstdint>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/triangle_mesh.h"
 
@@ -24,31 +24,21 @@ int FindRoot(std::vector<int>& parent, int i) {
 
 MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
   MeshLoadReport r;
-  // Edges by vertex index: (low, high, +1 if stored low->high else -1).
-  struct Edge {
-    std::int64_t key;
-    int dir;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(3 * mesh.num_triangles());
-  const std::int64_t nv = mesh.num_vertices();
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
-      const std::int64_t lo = std::min(a, b), hi = std::max(a, b);
-      edges.push_back({lo * nv + hi, a < b ? 1 : -1});
+  // Edges by vertex index; a used-twice edge is consistent when its two uses run opposite ways.
+  {
+    const internal::EdgeGroups edges = internal::GroupEdges(mesh);
+    for (int g = 0; g < edges.num_groups(); ++g) {
+      const int b = edges.group_begin[g], e = edges.group_begin[g + 1];
+      int sum = 0;  // +1 per use from the lower to the higher vertex, -1 otherwise
+      for (int i = b; i < e; ++i) {
+        const int s = edges.slots[i];
+        sum += internal::SlotStart(mesh, s) < internal::SlotEnd(mesh, s) ? 1 : -1;
+      }
+      const int n = e - b;
+      if (n == 1) ++r.boundary_edges;
+      if (n >= 3) ++r.non_manifold_edges;
+      if (n == 2 && sum != 0) ++r.inconsistent_edges;
     }
-  }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.key < y.key; });
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    int sum = 0;
-    while (j < edges.size() && edges[j].key == edges[i].key) sum += edges[j++].dir;
-    const size_t n = j - i;
-    if (n == 1) ++r.boundary_edges;
-    if (n >= 3) ++r.non_manifold_edges;
-    if (n == 2 && sum != 0) ++r.inconsistent_edges;
-    i = j;
   }
   // Shells: connected components of triangles through shared vertex indices.
   std::vector<int> parent(mesh.num_vertices());
@@ -64,8 +54,10 @@ MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
   for (int t = 0; t < mesh.num_triangles(); ++t)
     is_root[FindRoot(parent, mesh.triangles(0, t))] = 1;
   r.shells = static_cast<int>(std::count(is_root.begin(), is_root.end(), 1));
+  // Threads only pay off on larger meshes; the result does not depend on them.
+  const int threads = mesh.num_triangles() >= 20000 ? internal::AvailableThreads() : 1;
   const internal::SelfIntersectionCount crossings = internal::CountSelfIntersections(
-      mesh, internal::SelfIntersectionWorkBudget(mesh.num_triangles()));
+      mesh, internal::SelfIntersectionWorkBudget(mesh.num_triangles()), std::min(threads, 8));
   r.self_intersections = crossings.count;
   r.self_intersections_complete = crossings.complete;
   r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && r.inconsistent_edges == 0 &&

@@ -3,10 +3,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cctype>
+#include <exception>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
+#include "meshes/internal/geometry.h"
 #include "meshes/procedural.h"
 
 #ifndef TRIGRASP_SOURCE_DIR
@@ -16,7 +19,7 @@
 namespace trigrasp::meshes {
 
 struct ObjectModel::Impl {
-  TriangleMesh mesh;
+  std::shared_ptr<const TriangleMesh> mesh;
   std::string source;
   MeshLoadReport report;
   std::optional<Primitive> analytic;
@@ -51,6 +54,32 @@ double MaxVertexDistance(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
   return r;
 }
 
+// The ray caster and the distance field share the mesh; they are independent, so they are built
+// at the same time on two threads when the machine has them (each build is deterministic).
+void BuildQueryStructures(ObjectModel::Impl* impl) {
+  if (internal::AvailableThreads() > 1) {
+    std::exception_ptr error;
+    std::thread field([&] {
+      try {
+        impl->field.emplace(impl->mesh);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+    try {
+      impl->caster.emplace(impl->mesh);
+    } catch (...) {
+      field.join();
+      throw;
+    }
+    field.join();
+    if (error) std::rethrow_exception(error);
+    return;
+  }
+  impl->caster.emplace(impl->mesh);
+  impl->field.emplace(impl->mesh);
+}
+
 }  // namespace
 
 ObjectModel::ObjectModel(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
@@ -79,9 +108,8 @@ ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source, MeshLoa
   PrincipalAxes(mp.inertia, &impl->axes, &impl->moments);
   impl->torque_scale = MaxVertexDistance(mesh, impl->center);
   impl->bounds = MeshBounds(mesh);
-  impl->caster.emplace(mesh);
-  impl->field.emplace(mesh);
-  impl->mesh = std::move(mesh);
+  impl->mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+  BuildQueryStructures(impl.get());
   impl->source = std::move(source);
   impl->report = std::move(report);
   return ObjectModel(std::move(impl));
@@ -94,8 +122,8 @@ ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string s
     throw std::invalid_argument("object '" + source + "': " + error);
   }
   auto impl = std::make_shared<Impl>();
-  impl->mesh = Tessellate(primitive, resolution);
-  impl->report = AnalyzeMesh(impl->mesh);
+  impl->mesh = std::make_shared<const TriangleMesh>(Tessellate(primitive, resolution));
+  impl->report = AnalyzeMesh(*impl->mesh);
   impl->analytic = primitive;
   impl->solid = true;
   impl->volume = Volume(primitive.shape);
@@ -104,7 +132,7 @@ ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string s
   impl->torque_scale = Circumradius(primitive.shape);
   impl->bounds = PrimitiveBounds(primitive);
   // Principal axes: the primitive's own axes, ordered by the moments of the tessellation.
-  const MeshMassProperties mp = ComputeMassProperties(impl->mesh, true);
+  const MeshMassProperties mp = ComputeMassProperties(*impl->mesh, true);
   const Eigen::Matrix3d R = primitive.X_OP.linear();
   const Eigen::Vector3d diag = (R.transpose() * mp.inertia * R).diagonal();
   int order[3] = {0, 1, 2};
@@ -114,13 +142,12 @@ ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string s
     impl->moments[k] = diag[order[k]];
   }
   if (impl->axes.determinant() < 0) impl->axes.col(2) *= -1;
-  impl->caster.emplace(impl->mesh);
-  impl->field.emplace(impl->mesh);
+  BuildQueryStructures(impl.get());
   impl->source = std::move(source);
   return ObjectModel(std::move(impl));
 }
 
-const TriangleMesh& ObjectModel::mesh() const { return impl_->mesh; }
+const TriangleMesh& ObjectModel::mesh() const { return *impl_->mesh; }
 const std::string& ObjectModel::source() const { return impl_->source; }
 const MeshLoadReport& ObjectModel::report() const { return impl_->report; }
 Eigen::Vector3d ObjectModel::center() const { return impl_->center; }

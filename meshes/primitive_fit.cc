@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -26,7 +27,12 @@ constexpr int kMaxRounds = 12;
 // the hull iff it encloses these).
 struct FitInput {
   TriangleMesh hull;
+  std::optional<MeshDistanceField> hull_field;  // distances to the hull's surface
   std::vector<Eigen::Vector3d> points;
+  // The points the searches for axes and rotations use: `points`, or every k-th of them when
+  // there are more than FitOptions::search_points (the final fits always use all of them).
+  const std::vector<Eigen::Vector3d>* search = nullptr;
+  std::vector<Eigen::Vector3d> search_storage;
   double hull_volume = 0;
   Eigen::Matrix3d pca = Eigen::Matrix3d::Identity();
   std::vector<Eigen::Vector3d> directions;  // candidate axes (unit)
@@ -40,7 +46,73 @@ void AddDirection(std::vector<Eigen::Vector3d>* dirs, Eigen::Vector3d d, double 
   dirs->push_back(d);
 }
 
-FitInput PrepareInput(const TriangleMesh& mesh) {
+// The normals of the largest hull faces, merged within 3 degrees (each face joins the first
+// bucket, in creation order, within 3 degrees of its normal or its opposite; faces visited by
+// decreasing area; at most 400 buckets), by decreasing total area. The first matching bucket is
+// looked up in a grid over the unit normals whose cells (0.06) exceed the chord of 3 degrees
+// (2 sin 1.5 deg = 0.0524), so that it is among the 27 cells around the face normal or its
+// opposite: the same buckets as a scan of all of them.
+struct Bucket {
+  Eigen::Vector3d n;
+  double area;
+};
+
+std::vector<Bucket> FaceBuckets(const TriangleMesh& hull) {
+  std::vector<std::pair<double, int>> faces;
+  faces.reserve(hull.num_triangles());
+  for (int t = 0; t < hull.num_triangles(); ++t) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
+    const Eigen::Vector3d b = hull.vertices.col(hull.triangles(1, t));
+    const Eigen::Vector3d c = hull.vertices.col(hull.triangles(2, t));
+    faces.emplace_back((b - a).cross(c - a).norm(), t);
+  }
+  std::sort(faces.rbegin(), faces.rend());
+  const double cos3 = std::cos(3 * kDeg);
+  constexpr double kCell = 0.06;
+  constexpr int kCells = 35;  // ceil(2 / kCell) + 1 per axis
+  auto cell_of = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x + 1) / kCell)), 0, kCells - 1);
+  };
+  std::vector<int> head(kCells * kCells * kCells, -1);
+  std::vector<std::pair<int, int>> entries;  // (bucket, next entry)
+  auto insert = [&](const Eigen::Vector3d& n, int bucket) {
+    const int c = (cell_of(n.x()) * kCells + cell_of(n.y())) * kCells + cell_of(n.z());
+    entries.emplace_back(bucket, head[c]);
+    head[c] = static_cast<int>(entries.size()) - 1;
+  };
+  std::vector<Bucket> buckets;
+  for (const auto& [area2, t] : faces) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
+    const Eigen::Vector3d b = hull.vertices.col(hull.triangles(1, t));
+    const Eigen::Vector3d c = hull.vertices.col(hull.triangles(2, t));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    int first = -1;
+    const int cx = cell_of(n.x()), cy = cell_of(n.y()), cz = cell_of(n.z());
+    for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, kCells - 1); ++x) {
+      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, kCells - 1); ++y) {
+        for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, kCells - 1); ++z) {
+          for (int e = head[(x * kCells + y) * kCells + z]; e >= 0; e = entries[e].second) {
+            const int k = entries[e].first;
+            if ((first < 0 || k < first) && std::abs(buckets[k].n.dot(n)) > cos3) first = k;
+          }
+        }
+      }
+    }
+    if (first >= 0) {
+      buckets[first].area += area2;
+    } else if (buckets.size() < 400) {
+      const int k = static_cast<int>(buckets.size());
+      buckets.push_back({n, area2});
+      insert(n, k);
+      insert(-n, k);
+    }
+  }
+  std::sort(buckets.begin(), buckets.end(),
+            [](const Bucket& x, const Bucket& y) { return x.area > y.area; });
+  return buckets;
+}
+
+void PrepareInput(const TriangleMesh& mesh, const FitOptions& options, FitInput* in) {
   ValidateMesh(mesh, "FitPrimitive");
   // Referenced vertices only.
   std::vector<char> used(mesh.num_vertices(), 0);
@@ -49,53 +121,30 @@ FitInput PrepareInput(const TriangleMesh& mesh) {
   Eigen::Matrix3Xd pts(3, std::count(used.begin(), used.end(), 1));
   for (int i = 0, j = 0; i < mesh.num_vertices(); ++i)
     if (used[i]) pts.col(j++) = mesh.vertices.col(i);
-  FitInput in;
-  in.hull = ComputeConvexHull(pts, "FitPrimitive").mesh;
-  const MeshMassProperties mp = ComputeMassProperties(in.hull, true);
-  in.hull_volume = mp.volume;
-  if (!(in.hull_volume > 0)) throw std::invalid_argument("FitPrimitive: the mesh has no volume");
-  for (int i = 0; i < in.hull.num_vertices(); ++i) in.points.push_back(in.hull.vertices.col(i));
+  in->hull = ComputeConvexHull(pts, "FitPrimitive").mesh;
+  for (int i = 0; i < in->hull.num_vertices(); ++i) in->points.push_back(in->hull.vertices.col(i));
+  in->search = &in->points;
+  if (in->points.size() > static_cast<size_t>(options.search_points)) {
+    const size_t stride = (in->points.size() + options.search_points - 1) / options.search_points;
+    for (size_t i = 0; i < in->points.size(); i += stride)
+      in->search_storage.push_back(in->points[i]);
+    in->search = &in->search_storage;
+  }
+  const TriangleMesh& hull = in->hull;
+  const MeshMassProperties mp = ComputeMassProperties(hull, true);
+  in->hull_volume = mp.volume;
+  if (!(in->hull_volume > 0)) throw std::invalid_argument("FitPrimitive: the mesh has no volume");
+  in->hull_field.emplace(hull);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia);
-  in.pca = eig.eigenvectors();
+  in->pca = eig.eigenvectors();
   // Candidate axes: coordinate axes, principal axes, then the normals of the largest hull faces
   // (faces merged within 3 degrees, ranked by total area).
-  for (int k = 0; k < 3; ++k) AddDirection(&in.directions, Eigen::Vector3d::Unit(k), 0.5 * kDeg);
-  for (int k = 0; k < 3; ++k) AddDirection(&in.directions, in.pca.col(k), 0.5 * kDeg);
-  struct Bucket {
-    Eigen::Vector3d n;
-    double area;
-  };
-  std::vector<Bucket> buckets;
-  std::vector<std::pair<double, int>> faces;
-  for (int t = 0; t < in.hull.num_triangles(); ++t) {
-    const Eigen::Vector3d a = in.hull.vertices.col(in.hull.triangles(0, t));
-    const Eigen::Vector3d b = in.hull.vertices.col(in.hull.triangles(1, t));
-    const Eigen::Vector3d c = in.hull.vertices.col(in.hull.triangles(2, t));
-    faces.emplace_back((b - a).cross(c - a).norm(), t);
+  for (int k = 0; k < 3; ++k) AddDirection(&in->directions, Eigen::Vector3d::Unit(k), 0.5 * kDeg);
+  for (int k = 0; k < 3; ++k) AddDirection(&in->directions, in->pca.col(k), 0.5 * kDeg);
+  const std::vector<Bucket> buckets = FaceBuckets(hull);
+  for (size_t i = 0; i < buckets.size() && in->directions.size() < 40; ++i) {
+    AddDirection(&in->directions, buckets[i].n, 2 * kDeg);
   }
-  std::sort(faces.rbegin(), faces.rend());
-  const double cos3 = std::cos(3 * kDeg);
-  for (const auto& [area2, t] : faces) {
-    const Eigen::Vector3d a = in.hull.vertices.col(in.hull.triangles(0, t));
-    const Eigen::Vector3d b = in.hull.vertices.col(in.hull.triangles(1, t));
-    const Eigen::Vector3d c = in.hull.vertices.col(in.hull.triangles(2, t));
-    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
-    bool merged = false;
-    for (auto& bk : buckets) {
-      if (std::abs(bk.n.dot(n)) > cos3) {
-        bk.area += area2;
-        merged = true;
-        break;
-      }
-    }
-    if (!merged && buckets.size() < 400) buckets.push_back({n, area2});
-  }
-  std::sort(buckets.begin(), buckets.end(),
-            [](const Bucket& x, const Bucket& y) { return x.area > y.area; });
-  for (size_t i = 0; i < buckets.size() && in.directions.size() < 40; ++i) {
-    AddDirection(&in.directions, buckets[i].n, 2 * kDeg);
-  }
-  return in;
 }
 
 // ---- Box ----
@@ -139,9 +188,10 @@ Eigen::Matrix3d Rotation(const Eigen::Vector3d& axis, double angle) {
 }
 
 BoxFit FitBox(const FitInput& in) {
+  const std::vector<Eigen::Vector3d>& pts = *in.search;
   BoxFit best;
   for (const auto& d : in.directions) {
-    BoxFit f = BoxAlong(in.points, d);
+    BoxFit f = BoxAlong(pts, d);
     if (f.volume < best.volume) best = f;
   }
   // Local search: small rotations about the box axes.
@@ -151,7 +201,7 @@ BoxFit FitBox(const FitInput& in) {
       improved = false;
       for (int k = 0; k < 3; ++k) {
         for (double s : {-1.0, 1.0}) {
-          BoxFit f = BoxOnAxes(in.points, Rotation(best.R.col(k), s * step) * best.R);
+          BoxFit f = BoxOnAxes(pts, Rotation(best.R.col(k), s * step) * best.R);
           if (f.volume < best.volume * (1 - kMinGain)) {
             best = f;
             improved = true;
@@ -160,6 +210,7 @@ BoxFit FitBox(const FitInput& in) {
       }
     }
   }
+  if (in.search != &in.points) best = BoxOnAxes(in.points, best.R);
   return best;
 }
 
@@ -232,8 +283,9 @@ CylFit FitCylinder(const FitInput& in, const Eigen::Matrix3d& box_axes) {
   CylFit best;
   std::vector<Eigen::Vector3d> dirs = in.directions;
   for (int k = 0; k < 3; ++k) AddDirection(&dirs, box_axes.col(k), 0.5 * kDeg);
+  const std::vector<Eigen::Vector3d>& pts = *in.search;
   for (const auto& d : dirs) {
-    CylFit f = CylinderAlong(in.points, d);
+    CylFit f = CylinderAlong(pts, d);
     if (f.volume < best.volume) best = f;
   }
   for (double step = 4 * kDeg; step > 0.05 * kDeg; step *= 0.5) {
@@ -243,7 +295,7 @@ CylFit FitCylinder(const FitInput& in, const Eigen::Matrix3d& box_axes) {
       const Eigen::Matrix3d F = internal::FrameFromAxis(best.axis);
       for (int k = 0; k < 2; ++k) {
         for (double s : {-1.0, 1.0}) {
-          CylFit f = CylinderAlong(in.points, Rotation(F.col(k), s * step) * best.axis);
+          CylFit f = CylinderAlong(pts, Rotation(F.col(k), s * step) * best.axis);
           if (f.volume < best.volume * (1 - kMinGain)) {
             best = f;
             improved = true;
@@ -252,6 +304,7 @@ CylFit FitCylinder(const FitInput& in, const Eigen::Matrix3d& box_axes) {
       }
     }
   }
+  if (in.search != &in.points) best = CylinderAlong(in.points, best.axis);
   return best;
 }
 
@@ -275,29 +328,41 @@ Primitive CylinderPrimitive(const CylFit& f) {
 
 struct ConeFit {
   Primitive primitive;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // the search axis it was fitted along
   double volume = std::numeric_limits<double>::infinity();
 };
+
+// (z, r) of the points about the axis line through `centre` along unit `a`.
+std::vector<Eigen::Vector2d> AxialRadial(const std::vector<Eigen::Vector3d>& pts,
+                                         const Eigen::Vector3d& centre, const Eigen::Vector3d& a) {
+  std::vector<Eigen::Vector2d> zr;
+  zr.reserve(pts.size());
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = p - centre;
+    const double z = q.dot(a);
+    zr.emplace_back(z, (q - z * a).norm());
+  }
+  return zr;
+}
+
+double Alpha(const std::vector<Eigen::Vector2d>& zr, double beta) {
+  double al = -std::numeric_limits<double>::infinity();
+  for (const auto& v : zr) al = std::max(al, v.y() - beta * v.x());
+  return al;
+}
 
 // Minimum-volume frustum on the axis line through the projection's enclosing-circle centre:
 // r(z) = alpha(beta) + beta z with alpha(beta) = max_i (r_i - beta z_i); the volume is convex in
 // beta (convex increasing function of the two end radii, each convex in beta), so golden-section
-// search finds the exact optimum.
-ConeFit ConeAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis) {
-  const CylFit cyl = CylinderAlong(pts, axis);
+// search finds the exact optimum. The axis line, the height and the final alpha come from
+// `all`, the search for beta uses `search` (the same points, or a subset of them).
+ConeFit ConeAlong(const std::vector<Eigen::Vector3d>& search,
+                  const std::vector<Eigen::Vector3d>& all, const Eigen::Vector3d& axis) {
+  const CylFit cyl = CylinderAlong(all, axis);
   const Eigen::Vector3d a = cyl.axis;
-  std::vector<Eigen::Vector2d> zr;  // (z, r) about the axis line through cyl.centre
-  zr.reserve(pts.size());
-  for (const auto& p : pts) {
-    const Eigen::Vector3d q = p - cyl.centre;
-    const double z = q.dot(a);
-    zr.emplace_back(z, (q - z * a).norm());
-  }
+  const std::vector<Eigen::Vector2d> zr = AxialRadial(search, cyl.centre, a);
   const double z0 = -0.5 * cyl.height, z1 = 0.5 * cyl.height;
-  auto alpha = [&](double beta) {
-    double al = -std::numeric_limits<double>::infinity();
-    for (const auto& v : zr) al = std::max(al, v.y() - beta * v.x());
-    return al;
-  };
+  auto alpha = [&](double beta) { return Alpha(zr, beta); };
   auto volume = [&](double beta) {
     const double al = alpha(beta);
     const double r0 = std::max(0.0, al + beta * z0), r1 = std::max(0.0, al + beta * z1);
@@ -324,7 +389,7 @@ ConeFit ConeAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d
     }
   }
   const double beta = 0.5 * (lo + hi);
-  const double al = alpha(beta);
+  const double al = &search == &all ? alpha(beta) : Alpha(AxialRadial(all, cyl.centre, a), beta);
   double rb = std::max(0.0, al + beta * z0), rt = std::max(0.0, al + beta * z1);
   Eigen::Vector3d up = a;
   if (rt > rb) {  // convention: bottom_radius >= top_radius
@@ -332,6 +397,7 @@ ConeFit ConeAlong(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d
     up = -a;
   }
   ConeFit f;
+  f.axis = axis;
   f.primitive.X_OP.linear() = internal::FrameFromAxis(up);
   f.primitive.X_OP.translation() = cyl.centre;
   f.primitive.shape = Cone{rb, rt, cyl.height};
@@ -347,9 +413,10 @@ ConeFit FitCone(const FitInput& in, const CylFit& cyl, const Eigen::Matrix3d& bo
   for (int k = 0; k < 3; ++k) AddDirection(&dirs, Eigen::Vector3d::Unit(k), 0.5 * kDeg);
   ConeFit best;
   for (const auto& d : dirs) {
-    ConeFit f = ConeAlong(in.points, d);
+    ConeFit f = ConeAlong(*in.search, *in.search, d);
     if (f.volume < best.volume) best = f;
   }
+  if (in.search != &in.points) best = ConeAlong(*in.search, in.points, best.axis);
   return best;
 }
 
@@ -388,8 +455,7 @@ std::vector<Eigen::Vector3d> SampleSurface(const Primitive& p, int n) {
   return out;
 }
 
-FitCandidate Score(const FitInput& in, const MeshDistanceField& hull_field, const Primitive& p,
-                   const FitOptions& options) {
+FitCandidate Score(const FitInput& in, const Primitive& p, const FitOptions& options) {
   FitCandidate c;
   c.primitive = p;
   const double vp = Volume(p.shape);
@@ -397,7 +463,7 @@ FitCandidate Score(const FitInput& in, const MeshDistanceField& hull_field, cons
   double sum = 0;
   const auto samples = SampleSurface(p, std::max(16, options.surface_samples));
   for (const auto& s : samples) {
-    const double d = hull_field.UnsignedDistance(s);
+    const double d = in.hull_field->UnsignedDistance(s);
     sum += d * d;
   }
   c.rms_distance = std::sqrt(sum / samples.size());
@@ -468,14 +534,12 @@ void CheckOptions(const FitOptions& options) {
   if (options.surface_samples < 16) {
     throw std::invalid_argument("FitOptions.surface_samples must be >= 16");
   }
+  if (options.search_points < 100) {
+    throw std::invalid_argument("FitOptions.search_points must be >= 100");
+  }
 }
 
-}  // namespace
-
-FitResult FitPrimitive(const TriangleMesh& mesh, const FitOptions& options) {
-  CheckOptions(options);
-  const FitInput in = PrepareInput(mesh);
-  const MeshDistanceField hull_field(in.hull);
+FitResult Fit(const FitInput& in, const FitOptions& options) {
   const BoxFit box = FitBox(in);
   const auto [sc, sr] = internal::MinEnclosingSphere(in.points);
   Primitive sphere;
@@ -484,23 +548,33 @@ FitResult FitPrimitive(const TriangleMesh& mesh, const FitOptions& options) {
   const CylFit cyl = FitCylinder(in, box.R);
   const ConeFit cone = FitCone(in, cyl, box.R);
   FitResult r;
-  r.candidates.push_back(Score(in, hull_field, BoxPrimitive(box), options));
-  r.candidates.push_back(Score(in, hull_field, sphere, options));
-  r.candidates.push_back(Score(in, hull_field, CylinderPrimitive(cyl), options));
-  r.candidates.push_back(Score(in, hull_field, cone.primitive, options));
+  r.candidates.push_back(Score(in, BoxPrimitive(box), options));
+  r.candidates.push_back(Score(in, sphere, options));
+  r.candidates.push_back(Score(in, CylinderPrimitive(cyl), options));
+  r.candidates.push_back(Score(in, cone.primitive, options));
   Choose(&r, options);
   return r;
 }
 
+}  // namespace
+
+FitResult FitPrimitive(const TriangleMesh& mesh, const FitOptions& options) {
+  CheckOptions(options);
+  FitInput in;
+  PrepareInput(mesh, options, &in);
+  return Fit(in, options);
+}
+
 FitResult FitPrimitive(const ObjectModel& object, const FitOptions& options) {
-  FitResult r = FitPrimitive(object.mesh(), options);
+  CheckOptions(options);
+  FitInput in;
+  PrepareInput(object.mesh(), options, &in);
+  FitResult r = Fit(in, options);
   if (const auto& a = object.analytic()) {
     // The object is this primitive: it replaces the fitted candidate of its class and is chosen.
-    const FitInput in = PrepareInput(object.mesh());
-    const MeshDistanceField hull_field(in.hull);
     for (size_t i = 0; i < r.candidates.size(); ++i) {
       if (r.candidates[i].primitive.shape.index() == a->shape.index()) {
-        r.candidates[i] = Score(in, hull_field, *a, options);
+        r.candidates[i] = Score(in, *a, options);
         r.best_index = static_cast<int>(i);
         r.best = *a;
         r.fit_score = r.candidates[i].fit_score;
@@ -516,9 +590,9 @@ FitCandidate ScorePrimitive(const TriangleMesh& mesh, const Primitive& primitive
   std::string error;
   if (!IsValidShape(primitive.shape, &error))
     throw std::invalid_argument("ScorePrimitive: " + error);
-  const FitInput in = PrepareInput(mesh);
-  const MeshDistanceField hull_field(in.hull);
-  return Score(in, hull_field, primitive, options);
+  FitInput in;
+  PrepareInput(mesh, options, &in);
+  return Score(in, primitive, options);
 }
 
 }  // namespace trigrasp::meshes

@@ -48,6 +48,11 @@ struct FitOptions {
   double min_cone_taper = 0.2;
   /// Surface samples per candidate for rms_distance.
   int surface_samples = 1500;
+  /// The searches over candidate axes and rotations use at most this many hull vertices (every
+  /// k-th one of a larger hull); the primitives they find are then fitted to every hull vertex,
+  /// so each candidate still encloses the whole mesh. Hulls with at most this many vertices are
+  /// searched on all of them.
+  int search_points = 20000;
 };
 
 /// @brief Fits enclosing primitives to the mesh vertices (all of them are inside or on every

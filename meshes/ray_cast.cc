@@ -11,29 +11,28 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "meshes/internal/edges.h"
 #include "meshes/internal/embree_scene.h"
 #include "meshes/internal/normals.h"
 
 namespace trigrasp::meshes {
 
-// Everything a hit needs about its triangle in one cache-aligned record (3 lines instead of ~7
-// scattered loads; the lines are independent loads, so one hit costs about one cache-miss
-// latency): vertex 0 and the two edges for the double-precision Moller-Trumbore refinement,
-// the unit face normal and the corner normals.
-struct alignas(64) PackedTriangle {
-  double v0[3];
-  double e1[3];  // v1 - v0
-  double e2[3];  // v2 - v0
+// What a hit needs about its triangle besides its vertices: the unit face normal and the corner
+// normals, one 96-byte record per triangle (3 of the 12 doubles on each of 2 cache lines at most).
+struct PackedTriangle {
   double n[3];
   double corner[9];
 };
+constexpr int kPackedStride = sizeof(PackedTriangle) / sizeof(double);
+static_assert(sizeof(PackedTriangle) == 12 * sizeof(double), "no padding");
 
 struct MeshRayCaster::Impl {
-  TriangleMesh mesh;
-  internal::MeshNormals normals;
+  std::shared_ptr<const TriangleMesh> mesh;
   std::vector<PackedTriangle> packed;
+  internal::EmbreeBuffers buffers;  // shared by both scenes
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;  // robust (watertight) traversal
   RTCScene fast = nullptr;   // default traversal; only for closed meshes (see CastRay)
@@ -58,30 +57,25 @@ namespace {
 // 025_mug have such slivers). A ray can slip through such a crack in either traversal; the parity
 // check then sends it to the robust pass, which is all the fast pass has to preserve.
 bool IsClosed(const TriangleMesh& mesh) {
-  // Edges by vertex index as (low * nv + high) * 2 + (1 if stored high -> low): one sort of
-  // integers, then each key must come as a pair of opposite directions or alone (unpaired).
-  const std::int64_t nv = mesh.num_vertices();
-  std::vector<std::int64_t> keys;
-  keys.reserve(3 * mesh.num_triangles());
+  // Each edge (by vertex index) must be used by two triangles in opposite directions, or by one
+  // (unpaired, directed as that triangle uses it).
   for (int t = 0; t < mesh.num_triangles(); ++t) {
     for (int k = 0; k < 3; ++k) {
-      const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
-      if (a == b) return false;
-      keys.push_back((std::min(a, b) * nv + std::max(a, b)) * 2 + (a > b ? 1 : 0));
+      if (mesh.triangles(k, t) == mesh.triangles((k + 1) % 3, t)) return false;
     }
   }
-  std::sort(keys.begin(), keys.end());
+  const internal::EdgeGroups edges = internal::GroupEdges(mesh);
   std::vector<std::pair<int, int>> unpaired;  // directed
-  for (size_t i = 0; i < keys.size();) {
-    const std::int64_t edge = keys[i] / 2;
-    size_t j = i;
-    while (j < keys.size() && keys[j] / 2 == edge) ++j;
-    if (j - i > 2 || (j - i == 2 && keys[i] == keys[i + 1])) return false;  // non-manifold, flipped
-    if (j - i == 1) {
-      const int lo = static_cast<int>(edge / nv), hi = static_cast<int>(edge % nv);
-      unpaired.push_back(keys[i] % 2 == 0 ? std::make_pair(lo, hi) : std::make_pair(hi, lo));
+  for (int g = 0; g < edges.num_groups(); ++g) {
+    const int b = edges.group_begin[g], e = edges.group_begin[g + 1];
+    if (e - b > 2) return false;  // non-manifold
+    const int s0 = edges.slots[b];
+    if (e - b == 2 &&
+        internal::SlotStart(mesh, s0) == internal::SlotStart(mesh, edges.slots[b + 1])) {
+      return false;  // flipped
     }
-    i = j;
+    if (e - b == 1)
+      unpaired.emplace_back(internal::SlotStart(mesh, s0), internal::SlotEnd(mesh, s0));
   }
   std::sort(unpaired.begin(), unpaired.end());
   // Unpaired edges (sorted by start vertex): each start at most once, then follow the cycles.
@@ -116,37 +110,31 @@ bool IsClosed(const TriangleMesh& mesh) {
 
 }  // namespace
 
-MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
+MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh)
+    : MeshRayCaster(std::make_shared<const TriangleMesh>(mesh)) {}
+
+MeshRayCaster::MeshRayCaster(std::shared_ptr<const TriangleMesh> shared_mesh) {
+  if (shared_mesh == nullptr) throw std::invalid_argument("MeshRayCaster: no mesh");
+  const TriangleMesh& mesh = *shared_mesh;
   ValidateMesh(mesh, "MeshRayCaster");
   auto impl = std::make_shared<Impl>();
-  impl->mesh = mesh;
-  impl->normals = internal::ComputeMeshNormals(mesh, kSmoothNormalCreaseAngle);
+  impl->mesh = std::move(shared_mesh);
   impl->packed.resize(mesh.num_triangles());
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    PackedTriangle& p = impl->packed[t];
-    const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
-    const Eigen::Vector3d e1 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(1, t))) - a;
-    const Eigen::Vector3d e2 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(2, t))) - a;
-    for (int c = 0; c < 3; ++c) {
-      p.v0[c] = a[c];
-      p.e1[c] = e1[c];
-      p.e2[c] = e2[c];
-      p.n[c] = impl->normals.face(c, t);
-      for (int k = 0; k < 3; ++k) p.corner[3 * k + c] = impl->normals.corner(c, 3 * t + k);
-    }
-  }
+  internal::ComputeMeshNormals(mesh, kSmoothNormalCreaseAngle, impl->packed.data()->n,
+                               impl->packed.data()->corner, kPackedStride);
   // One build thread: the machine is shared and a 16k-triangle build takes milliseconds.
   impl->device = rtcNewDevice("threads=1");
   if (impl->device == nullptr) throw std::runtime_error("MeshRayCaster: rtcNewDevice failed");
+  impl->buffers = internal::MakeEmbreeBuffers(mesh);
   // Build times for a 16k-triangle scan on this machine: robust 4 ms at either quality; default
   // traversal 4 ms at medium quality but 27 ms at high (spatial splits), for rays no faster
   // within the noise (+-3 %), hence medium for the first-pass scene.
-  impl->scene = internal::BuildTriangleScene(impl->device, mesh, RTC_SCENE_FLAG_ROBUST,
+  impl->scene = internal::BuildTriangleScene(impl->device, impl->buffers, RTC_SCENE_FLAG_ROBUST,
                                              RTC_BUILD_QUALITY_HIGH);
   impl->lo = mesh.vertices.rowwise().minCoeff();
   impl->hi = mesh.vertices.rowwise().maxCoeff();
   if (IsClosed(mesh)) {
-    impl->fast = internal::BuildTriangleScene(impl->device, mesh, RTC_SCENE_FLAG_NONE,
+    impl->fast = internal::BuildTriangleScene(impl->device, impl->buffers, RTC_SCENE_FLAG_NONE,
                                               RTC_BUILD_QUALITY_MEDIUM);
   }
   if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) {
@@ -155,14 +143,20 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) {
   impl_ = std::move(impl);
 }
 
-const TriangleMesh& MeshRayCaster::mesh() const { return impl_->mesh; }
+const TriangleMesh& MeshRayCaster::mesh() const { return *impl_->mesh; }
 
 Eigen::Vector3d MeshRayCaster::FaceNormal(int triangle) const {
-  return impl_->normals.face.col(triangle);
+  return Eigen::Map<const Eigen::Vector3d>(impl_->packed[triangle].n);
 }
 
 Eigen::Vector3d MeshRayCaster::SmoothNormal(int triangle, const Eigen::Vector2d& bc) const {
-  return internal::InterpolateCornerNormals(impl_->normals, triangle, bc);
+  const PackedTriangle& p = impl_->packed[triangle];
+  Eigen::Vector3d s = (1 - bc.x() - bc.y()) * Eigen::Map<const Eigen::Vector3d>(p.corner) +
+                      bc.x() * Eigen::Map<const Eigen::Vector3d>(p.corner + 3) +
+                      bc.y() * Eigen::Map<const Eigen::Vector3d>(p.corner + 6);
+  const double len = s.norm();
+  return len > 0 ? Eigen::Vector3d(s / len)
+                 : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(p.n));
 }
 
 namespace {
@@ -257,7 +251,10 @@ std::optional<RayHit> MeshRayCaster::CastRay(const Eigen::Vector3d& origin,
   // on float vertices), one division. Kept only when it agrees with Embree's t (a ray grazing the
   // triangle's plane keeps Embree's values).
   const int tri = static_cast<int>(rh.hit.primID);
-  const Eigen::Map<const Eigen::Vector3d> v0(pt->v0), e1(pt->e1), e2(pt->e2);
+  const TriangleMesh& mesh = *impl_->mesh;
+  const Eigen::Vector3d v0 = mesh.vertices.col(mesh.triangles(0, tri));
+  const Eigen::Vector3d e1 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(1, tri))) - v0;
+  const Eigen::Vector3d e2 = Eigen::Vector3d(mesh.vertices.col(mesh.triangles(2, tri))) - v0;
   const Eigen::Vector3d pv = d.cross(e2);
   const double det = e1.dot(pv);
   double t = rh.ray.tfar;

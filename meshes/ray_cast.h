@@ -45,6 +45,8 @@ class MeshRayCaster {
   /// first-pass scene of a closed mesh at medium).
   /// @throws std::invalid_argument if the mesh is invalid (see ValidateMesh).
   explicit MeshRayCaster(const TriangleMesh& mesh);
+  /// Same, sharing the (immutable) mesh instead of copying it.
+  explicit MeshRayCaster(std::shared_ptr<const TriangleMesh> mesh);
 
   /// @brief First hit of the ray origin + t * dir/|dir| with 0 <= t <= t_max.
   /// @param[in] dir any non-zero direction (normalised internally).

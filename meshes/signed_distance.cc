@@ -5,17 +5,24 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
 
 namespace trigrasp::meshes {
 
 struct MeshDistanceField::Impl {
-  TriangleMesh mesh;
+  std::shared_ptr<const TriangleMesh> mesh;
   internal::AabbTree tree;
-  Eigen::Matrix3Xd face_normal;    // 3 x T unit
-  Eigen::Matrix3Xd edge_normal;    // 3 x 3T: edge k of t joins corners k, k+1 (unnormalised sum)
+  // Edge pseudo-normal of slot s = 3 t + k (edge from corner k to k + 1): the sum of the unit
+  // normals of the triangles using the edge, computed when a query needs it: edge_partner[s] is
+  // the other slot of a two-triangle edge, -1 for a boundary edge, or -2 - i for the sum
+  // many_normals.col(i) of an edge with three or more triangles.
+  std::vector<int> edge_partner;
+  Eigen::Matrix3Xd many_normals;
   Eigen::Matrix3Xd vertex_normal;  // 3 x V angle-weighted sum
   // Triangle vertices packed per triangle (cache-friendly): 9 doubles per triangle, tree order.
   std::vector<double> packed;
@@ -24,50 +31,72 @@ struct MeshDistanceField::Impl {
   std::vector<int> tree_vertex;  // leaf entry -> mesh vertex index
 };
 
-MeshDistanceField::MeshDistanceField(const TriangleMesh& mesh) {
+namespace {
+
+// Unit normal of triangle t (zero for a zero-area triangle).
+Eigen::Vector3d FaceNormal(const TriangleMesh& mesh, int t) {
+  const Eigen::Vector3d p0 = mesh.vertices.col(mesh.triangles(0, t));
+  const Eigen::Vector3d p1 = mesh.vertices.col(mesh.triangles(1, t));
+  const Eigen::Vector3d p2 = mesh.vertices.col(mesh.triangles(2, t));
+  const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+  const double len = n.norm();
+  return len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+}
+
+// Sum of the unit normals of the triangles using slot s's edge (zero-started, like the sums of
+// three or more).
+Eigen::Vector3d EdgeNormal(const MeshDistanceField::Impl& m, int s) {
+  const int partner = m.edge_partner[s];
+  if (partner <= -2) return m.many_normals.col(-2 - partner);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  sum += FaceNormal(*m.mesh, s / 3);
+  if (partner >= 0) sum += FaceNormal(*m.mesh, partner / 3);
+  return sum;
+}
+
+}  // namespace
+
+MeshDistanceField::MeshDistanceField(const TriangleMesh& mesh)
+    : MeshDistanceField(std::make_shared<const TriangleMesh>(mesh)) {}
+
+MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_mesh) {
+  if (shared_mesh == nullptr) throw std::invalid_argument("MeshDistanceField: no mesh");
+  const TriangleMesh& mesh = *shared_mesh;
   ValidateMesh(mesh, "MeshDistanceField");
   auto impl = std::make_shared<Impl>();
-  impl->mesh = mesh;
+  impl->mesh = std::move(shared_mesh);
   const int nt = mesh.num_triangles(), nv = mesh.num_vertices();
-  impl->face_normal.resize(3, nt);
   impl->vertex_normal = Eigen::Matrix3Xd::Zero(3, nv);
   for (int t = 0; t < nt; ++t) {
     const Eigen::Vector3d p[3] = {mesh.vertices.col(mesh.triangles(0, t)),
                                   mesh.vertices.col(mesh.triangles(1, t)),
                                   mesh.vertices.col(mesh.triangles(2, t))};
-    Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double len = n.norm();
-    n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-    impl->face_normal.col(t) = n;
+    const Eigen::Vector3d n = FaceNormal(mesh, t);
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
       const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
       impl->vertex_normal.col(mesh.triangles(k, t)) += angle * n;
     }
   }
-  // Edge pseudo-normals: sum of the unit normals of every triangle using the edge.
-  struct EdgeRef {
-    std::int64_t key;
-    int slot;  // 3 t + k
-  };
-  std::vector<EdgeRef> refs;
-  refs.reserve(3 * nt);
-  for (int t = 0; t < nt; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
-      refs.push_back({std::min(a, b) * nv + std::max(a, b), 3 * t + k});
+  {
+    const internal::EdgeGroups edges = internal::GroupEdges(mesh);
+    impl->edge_partner.assign(3 * static_cast<size_t>(nt), -1);
+    std::vector<Eigen::Vector3d> many;
+    for (int g = 0; g < edges.num_groups(); ++g) {
+      const int b = edges.group_begin[g], e = edges.group_begin[g + 1];
+      if (e - b == 2) {
+        impl->edge_partner[edges.slots[b]] = edges.slots[b + 1];
+        impl->edge_partner[edges.slots[b + 1]] = edges.slots[b];
+      } else if (e - b > 2) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (int i = b; i < e; ++i) sum += FaceNormal(mesh, edges.slots[i] / 3);
+        for (int i = b; i < e; ++i)
+          impl->edge_partner[edges.slots[i]] = -2 - static_cast<int>(many.size());
+        many.push_back(sum);
+      }
     }
-  }
-  std::sort(refs.begin(), refs.end(),
-            [](const EdgeRef& x, const EdgeRef& y) { return x.key < y.key; });
-  impl->edge_normal.resize(3, 3 * nt);
-  for (size_t i = 0; i < refs.size();) {
-    size_t j = i;
-    Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    while (j < refs.size() && refs[j].key == refs[i].key)
-      s += impl->face_normal.col(refs[j++].slot / 3);
-    for (size_t q = i; q < j; ++q) impl->edge_normal.col(refs[q].slot) = s;
-    i = j;
+    impl->many_normals.resize(3, static_cast<Eigen::Index>(many.size()));
+    for (size_t i = 0; i < many.size(); ++i) impl->many_normals.col(i) = many[i];
   }
   impl->tree = internal::AabbTree(internal::TriangleBoxes(mesh));
   std::vector<char> used(nv, 0);
@@ -168,27 +197,28 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
   r.closest_point = best.point;
   Eigen::Vector3d pseudo;
   using F = internal::TriangleFeature;
+  const TriangleMesh& mesh = *m.mesh;
   switch (best.feature) {
     case F::kFace:
-      pseudo = m.face_normal.col(t);
+      pseudo = FaceNormal(mesh, t);
       break;
     case F::kEdge01:
-      pseudo = m.edge_normal.col(3 * t + 0);
+      pseudo = EdgeNormal(m, 3 * t + 0);
       break;
     case F::kEdge12:
-      pseudo = m.edge_normal.col(3 * t + 1);
+      pseudo = EdgeNormal(m, 3 * t + 1);
       break;
     case F::kEdge20:
-      pseudo = m.edge_normal.col(3 * t + 2);
+      pseudo = EdgeNormal(m, 3 * t + 2);
       break;
     case F::kVertex0:
-      pseudo = m.vertex_normal.col(m.mesh.triangles(0, t));
+      pseudo = m.vertex_normal.col(mesh.triangles(0, t));
       break;
     case F::kVertex1:
-      pseudo = m.vertex_normal.col(m.mesh.triangles(1, t));
+      pseudo = m.vertex_normal.col(mesh.triangles(1, t));
       break;
     default:
-      pseudo = m.vertex_normal.col(m.mesh.triangles(2, t));
+      pseudo = m.vertex_normal.col(mesh.triangles(2, t));
       break;
   }
   const Eigen::Vector3d diff = p - best.point;
@@ -200,10 +230,35 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
     r.gradient = sign * diff / dist;
   } else {
     const double len = pseudo.norm();
-    r.gradient = len > 0 ? Eigen::Vector3d(pseudo / len) : Eigen::Vector3d(m.face_normal.col(t));
+    r.gradient = len > 0 ? Eigen::Vector3d(pseudo / len) : FaceNormal(mesh, t);
   }
   return r;
 }
+
+namespace {
+
+// Upper bound on the depth, min_f -(n_f . p_S + d_f), of any point of `box` (frame O): per plane,
+// the box's deepest point behind it, computed from the box centre and half extents (with a margin
+// of 1e-9 of the terms, far above their round-off, so that the bound is never below a computed
+// depth). Stops as soon as a plane leaves it at or below `floor`.
+double DepthBound(const Eigen::AlignedBox3d& box, const Eigen::Matrix4Xd& planes_S,
+                  const Eigen::Isometry3d& X_SO, double floor) {
+  const Eigen::Vector3d c_S = X_SO * box.center();
+  const Eigen::Vector3d h = 0.5 * box.sizes();
+  const Eigen::Matrix3d& R = X_SO.linear();
+  double bound = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < planes_S.cols() && bound > floor; ++f) {
+    const Eigen::Vector3d n = planes_S.col(f).head<3>();
+    const double centre = n.dot(c_S) + planes_S(3, f);
+    const double spread = std::abs(n.dot(R.col(0))) * h.x() + std::abs(n.dot(R.col(1))) * h.y() +
+                          std::abs(n.dot(R.col(2))) * h.z();
+    const double margin = 1e-9 * (std::abs(centre) + std::abs(planes_S(3, f)) + spread) + 1e-15;
+    bound = std::min(bound, spread - centre + margin);
+  }
+  return bound;
+}
+
+}  // namespace
 
 MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
     const Eigen::Matrix4Xd& planes_S, const Eigen::Isometry3d& X_SO,
@@ -213,29 +268,55 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
   const Impl& m = *impl_;
   if (m.vertex_tree.empty() || planes_S.cols() == 0) return VertexPenetration{};
   const auto& nodes = m.vertex_tree.nodes();
-  std::array<int, 2 * internal::AabbTree::kMaxDepth + 2> stack;
+  // Branch and bound: a subtree is skipped when its box misses bounds_O or when no point of its
+  // box can be deeper than the best so far (DepthBound), so the cost grows with the tree depth
+  // and the vertices near the deepest, not with the vertices in bounds_O. The answer is the one
+  // of visiting every leaf that meets bounds_O, right subtree first, keeping the first strictly
+  // deepest vertex: ties are broken by that order (larger leaf begin first, then leaf order).
+  int best_leaf_begin = -1, best_entry = -1;
+  struct Entry {
+    int node;
+    double bound;
+  };
+  std::array<Entry, 2 * internal::AabbTree::kMaxDepth + 2> stack;
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, std::numeric_limits<double>::infinity()};
   while (top > 0) {
-    const internal::AabbTree::Node& node = nodes[stack[--top]];
+    const Entry e = stack[--top];
+    if (e.bound < best.depth) continue;
+    const internal::AabbTree::Node& node = nodes[e.node];
     if (!node.box.intersects(bounds_O)) continue;
     if (node.left >= 0) {
-      stack[top++] = node.left;
-      stack[top++] = node.right;
+      const double bl = DepthBound(nodes[node.left].box, planes_S, X_SO, best.depth);
+      const double br = DepthBound(nodes[node.right].box, planes_S, X_SO, best.depth);
+      // The more promising child is visited first (pushed last).
+      if (bl >= br) {
+        if (br >= best.depth) stack[top++] = {node.right, br};
+        if (bl >= best.depth) stack[top++] = {node.left, bl};
+      } else {
+        if (bl >= best.depth) stack[top++] = {node.left, bl};
+        if (br >= best.depth) stack[top++] = {node.right, br};
+      }
       continue;
     }
     for (int i = node.begin; i < node.end; ++i) {
       const int v = m.tree_vertex[i];
-      const Eigen::Vector3d p_S = X_SO * m.mesh.vertices.col(v);
+      const Eigen::Vector3d p_S = X_SO * m.mesh->vertices.col(v);
       // Depth = min over faces of the distance behind the face; stop at the first face that
-      // leaves it no deeper than the best so far.
+      // leaves it shallower than the best so far.
       double depth = std::numeric_limits<double>::infinity();
       int plane = -1;
-      for (int f = 0; f < planes_S.cols() && depth > best.depth; ++f) {
+      for (int f = 0; f < planes_S.cols() && depth >= best.depth; ++f) {
         const double behind = -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f));
         if (behind < depth) depth = behind, plane = f;
       }
-      if (depth > best.depth) best = {depth, v, plane, m.mesh.vertices.col(v)};
+      const bool earlier = best_entry < 0 || node.begin > best_leaf_begin ||
+                           (node.begin == best_leaf_begin && i < best_entry);
+      if (depth > best.depth || (depth == best.depth && best_entry >= 0 && earlier)) {
+        best = {depth, v, plane, m.mesh->vertices.col(v)};
+        best_leaf_begin = node.begin;
+        best_entry = i;
+      }
     }
   }
   return best.vertex >= 0 ? best : VertexPenetration{};

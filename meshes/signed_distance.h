@@ -29,6 +29,8 @@ class MeshDistanceField {
  public:
   /// @throws std::invalid_argument if the mesh is invalid (see ValidateMesh).
   explicit MeshDistanceField(const TriangleMesh& mesh);
+  /// Same, sharing the (immutable) mesh instead of copying it.
+  explicit MeshDistanceField(std::shared_ptr<const TriangleMesh> mesh);
 
   /// Signed distance, gradient and closest point of p_OQ.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ) const;

@@ -4,6 +4,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <vector>
+
 #include "meshes/triangle_mesh.h"
 
 namespace trigrasp::meshes::internal {
@@ -11,6 +13,20 @@ namespace trigrasp::meshes::internal {
 /// Builds and commits a scene of `mesh` on `device` with the given flags and build quality. The
 /// caller owns the scene (rtcReleaseScene).
 RTCScene BuildTriangleScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags flags,
+                            RTCBuildQuality quality);
+
+/// A mesh as Embree reads it: float vertices (padded by one float, as Embree's vector loads need)
+/// and unsigned indices, to be shared by several scenes.
+struct EmbreeBuffers {
+  std::vector<float> vertices;
+  std::vector<unsigned> indices;
+  int num_vertices = 0;
+  int num_triangles = 0;
+};
+EmbreeBuffers MakeEmbreeBuffers(const TriangleMesh& mesh);
+
+/// Same as above on shared buffers, which must outlive the scene.
+RTCScene BuildTriangleScene(RTCDevice device, const EmbreeBuffers& buffers, RTCSceneFlags flags,
                             RTCBuildQuality quality);
 
 }  // namespace trigrasp::meshes::internal

@@ -1,5 +1,7 @@
 #include "meshes/internal/geometry.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,48 +9,85 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace trigrasp::meshes::internal {
 
 // ---- AABB tree ----
 
-AabbTree::AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes) {
-  if (boxes.empty()) return;
-  order_.resize(boxes.size());
-  std::iota(order_.begin(), order_.end(), 0);
-  std::vector<Eigen::Vector3d> centres(boxes.size());
-  for (size_t i = 0; i < boxes.size(); ++i) centres[i] = boxes[i].center();
-  nodes_.reserve(2 * boxes.size() / kLeafSize + 2);
-  Build(boxes, centres, 0, static_cast<int>(boxes.size()), 0);
+namespace {
+
+// (N(n), N(n + 1)) for N(n) the nodes of a subtree over n primitives: 1 for a leaf (n <=
+// kLeafSize), else 1 + N(n / 2) + N(n - n / 2). Halving 2^31 primitives reaches leaves after 30
+// levels, so the depth limit of AabbTree::Build never applies to an int count. O(log n).
+std::pair<int, int> SubtreeNodesPair(int n) {
+  auto leaf_or_split_of_five = [](int k) { return k <= AabbTree::kLeafSize ? 1 : 3; };
+  if (n <= AabbTree::kLeafSize) return {1, leaf_or_split_of_five(n + 1)};
+  const auto [a, b] = SubtreeNodesPair(n / 2);  // N(m), N(m + 1), m = n / 2
+  if (n % 2 == 0) return {1 + 2 * a, 1 + a + b};
+  return {1 + a + b, 1 + 2 * b};
 }
 
-int AabbTree::Build(const std::vector<Eigen::AlignedBox3d>& boxes,
-                    std::vector<Eigen::Vector3d>& centres, int begin, int end, int depth) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  Eigen::AlignedBox3d box;
-  Eigen::AlignedBox3d centre_box;
-  for (int i = begin; i < end; ++i) {
-    box.extend(boxes[order_[i]]);
-    centre_box.extend(centres[order_[i]]);
+int SubtreeNodes(int count, int /*depth*/) { return SubtreeNodesPair(count).first; }
+
+}  // namespace
+
+AabbTree::AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int threads) {
+  if (boxes.empty()) return;
+  std::vector<Item> items(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const Eigen::Vector3d c = boxes[i].center();
+    items[i] = {{c.x(), c.y(), c.z()}, static_cast<int>(i)};
   }
-  nodes_[index].box = box;
+  const int n = static_cast<int>(boxes.size());
+  nodes_.resize(SubtreeNodes(n, 0));
+  Build(boxes, items, 0, n, 0, 0, std::max(1, threads));
+  order_.resize(boxes.size());
+  for (size_t i = 0; i < items.size(); ++i) order_[i] = items[i].index;
+}
+
+void AabbTree::Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Item>& items,
+                     int begin, int end, int depth, int node, int threads) {
+  Node& out = nodes_[node];
   if (end - begin <= kLeafSize || depth >= kMaxDepth - 2) {
-    nodes_[index].begin = begin;
-    nodes_[index].end = end;
-    return index;
+    Eigen::AlignedBox3d box;
+    for (int i = begin; i < end; ++i) box.extend(boxes[items[i].index]);
+    out.box = box;
+    out.begin = begin;
+    out.end = end;
+    return;
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int i = begin; i < end; ++i) {
+    const Eigen::Map<const Eigen::Vector3d> c(items[i].centre);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
   }
   int axis = 0;
-  centre_box.sizes().maxCoeff(&axis);
+  (hi - lo).maxCoeff(&axis);
   const int mid = (begin + end) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) { return centres[a][axis] < centres[b][axis]; });
-  const int left = Build(boxes, centres, begin, mid, depth + 1);
-  const int right = Build(boxes, centres, mid, end, depth + 1);
-  nodes_[index].left = left;
-  nodes_[index].right = right;
-  return index;
+  // The same comparisons as sorting indices by centre: the same permutation.
+  std::nth_element(
+      items.begin() + begin, items.begin() + mid, items.begin() + end,
+      [axis](const Item& a, const Item& b) { return a.centre[axis] < b.centre[axis]; });
+  const int left = node + 1;
+  const int right = left + SubtreeNodes(mid - begin, depth + 1);
+  if (threads > 1) {
+    std::thread other(
+        [&] { Build(boxes, items, mid, end, depth + 1, right, threads - threads / 2); });
+    Build(boxes, items, begin, mid, depth + 1, left, threads / 2);
+    other.join();
+  } else {
+    Build(boxes, items, begin, mid, depth + 1, left, 1);
+    Build(boxes, items, mid, end, depth + 1, right, 1);
+  }
+  Eigen::AlignedBox3d box = nodes_[left].box;
+  box.extend(nodes_[right].box);
+  out.box = box;
+  out.left = left;
+  out.right = right;
 }
 
 std::vector<Eigen::AlignedBox3d> TriangleBoxes(const TriangleMesh& mesh) {
@@ -348,25 +387,20 @@ long long SelfIntersectionWorkBudget(long long num_triangles) {
   return kSelfIntersectionWorkBase + kSelfIntersectionWorkPerTriangle * num_triangles;
 }
 
-SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work) {
-  SelfIntersectionCount result;
-  const auto boxes = TriangleBoxes(mesh);
-  AabbTree tree(boxes);
-  if (tree.empty()) return result;
+namespace {
+
+// Depth-first traversal of node pairs from `stack` (see CountSelfIntersections); false when the
+// work reached max_work with pairs left.
+bool TraversePairs(const TriangleMesh& mesh, const std::vector<Eigen::AlignedBox3d>& boxes,
+                   const AabbTree& tree, std::vector<std::pair<int, int>>* stack,
+                   long long max_work, int* count, long long* work) {
   const auto& nodes = tree.nodes();
   const auto& order = tree.order();
-  int& count = result.count;
-  long long& work = result.work;
-  std::vector<std::pair<int, int>> stack;
-  stack.emplace_back(0, 0);
-  while (!stack.empty()) {
-    if (work >= max_work) {
-      result.complete = false;
-      break;
-    }
-    auto [a, b] = stack.back();
-    stack.pop_back();
-    ++work;
+  while (!stack->empty()) {
+    if (*work >= max_work) return false;
+    auto [a, b] = stack->back();
+    stack->pop_back();
+    ++*work;
     const auto& na = nodes[a];
     const auto& nb = nodes[b];
     if (!na.box.intersects(nb.box)) continue;
@@ -374,31 +408,108 @@ SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long
     if (leaf_a && leaf_b) {
       for (int i = na.begin; i < na.end; ++i) {
         // Also checked per row: a leaf of coincident triangles (depth limit) may be large.
-        if (work >= max_work) {
-          result.complete = false;
-          return result;
-        }
+        if (*work >= max_work) return false;
         const int j0 = a == b ? i + 1 : nb.begin;
-        work += nb.end - j0;
+        *work += nb.end - j0;
         for (int j = j0; j < nb.end; ++j) {
           const int s = order[i], t = order[j];
           if (!boxes[s].intersects(boxes[t])) continue;
-          if (TrianglesCross(mesh, s, t)) ++count;
+          if (TrianglesCross(mesh, s, t)) ++*count;
         }
       }
     } else if (a == b) {
-      stack.emplace_back(na.left, na.left);
-      stack.emplace_back(na.right, na.right);
-      stack.emplace_back(na.left, na.right);
+      stack->emplace_back(na.left, na.left);
+      stack->emplace_back(na.right, na.right);
+      stack->emplace_back(na.left, na.right);
     } else if (leaf_b || (!leaf_a && na.box.volume() >= nb.box.volume())) {
-      stack.emplace_back(na.left, b);
-      stack.emplace_back(na.right, b);
+      stack->emplace_back(na.left, b);
+      stack->emplace_back(na.right, b);
     } else {
-      stack.emplace_back(a, nb.left);
-      stack.emplace_back(a, nb.right);
+      stack->emplace_back(a, nb.left);
+      stack->emplace_back(a, nb.right);
     }
   }
+  return true;
+}
+
+}  // namespace
+
+SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work,
+                                             int threads) {
+  SelfIntersectionCount result;
+  const auto boxes = TriangleBoxes(mesh);
+  const AabbTree tree(boxes, threads);
+  if (tree.empty()) return result;
+  // The pairs are independent: with several threads, the traversal is split into subtasks. Every
+  // pair is visited once whatever the order, so a traversal that ends under the budget has the
+  // same count and work as the single-threaded one; one that reaches it is redone in order (its
+  // count is then a lower bound that depends on the order).
+  if (threads > 1) {
+    std::vector<std::pair<int, int>> tasks = {{0, 0}};
+    int count = 0;
+    long long work = 0;
+    // Split pairs breadth-first (each split is one unit of work, as in the traversal).
+    while (!tasks.empty() && tasks.size() < 8 * static_cast<size_t>(threads) && work < max_work) {
+      std::vector<std::pair<int, int>> next, one;
+      for (const auto& task : tasks) {
+        one = {task};
+        const auto& na = tree.nodes()[task.first];
+        const auto& nb = tree.nodes()[task.second];
+        if (na.left < 0 && nb.left < 0) {  // leaf pair: done here
+          TraversePairs(mesh, boxes, tree, &one, max_work, &count, &work);
+          continue;
+        }
+        // One step of the traversal: it pops the pair and pushes its children.
+        ++work;
+        if (!na.box.intersects(nb.box)) continue;
+        if (task.first == task.second) {
+          next.emplace_back(na.left, na.left);
+          next.emplace_back(na.right, na.right);
+          next.emplace_back(na.left, na.right);
+        } else if (nb.left < 0 || (na.left >= 0 && na.box.volume() >= nb.box.volume())) {
+          next.emplace_back(na.left, task.second);
+          next.emplace_back(na.right, task.second);
+        } else {
+          next.emplace_back(task.first, nb.left);
+          next.emplace_back(task.first, nb.right);
+        }
+      }
+      tasks = std::move(next);
+    }
+    std::vector<int> counts(threads, 0);
+    std::vector<long long> works(threads, 0);
+    std::vector<char> ok(threads, 1);
+    std::vector<std::thread> pool;
+    for (int k = 0; k < threads; ++k) {
+      pool.emplace_back([&, k] {
+        std::vector<std::pair<int, int>> stack;
+        for (size_t i = k; i < tasks.size(); i += threads) stack.push_back(tasks[i]);
+        ok[k] = TraversePairs(mesh, boxes, tree, &stack, max_work, &counts[k], &works[k]);
+      });
+    }
+    for (auto& t : pool) t.join();
+    long long total = work;
+    for (int k = 0; k < threads; ++k) {
+      count += counts[k];
+      total += works[k];
+      if (!ok[k]) total = max_work;
+    }
+    if (total < max_work) {
+      result.count = count;
+      result.work = total;
+      return result;
+    }
+  }
+  std::vector<std::pair<int, int>> stack = {{0, 0}};
+  result.complete = TraversePairs(mesh, boxes, tree, &stack, max_work, &result.count, &result.work);
   return result;
+}
+
+int AvailableThreads() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 }  // namespace trigrasp::meshes::internal

@@ -25,16 +25,22 @@ class AabbTree {
   };
 
   AabbTree() = default;
-  /// Builds by median split along the largest extent of the centroid bounds.
-  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes);
+  /// Builds by median split along the largest extent of the centroid bounds (nodes in depth-first
+  /// order, left subtree first). With threads > 1, subtrees are built in parallel into the same
+  /// layout: the tree does not depend on the number of threads.
+  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int threads = 1);
 
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<int>& order() const { return order_; }
   bool empty() const { return nodes_.empty(); }
 
  private:
-  int Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Eigen::Vector3d>& centres,
-            int begin, int end, int depth);
+  struct Item {
+    double centre[3];
+    int index;
+  };
+  void Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Item>& items, int begin,
+             int end, int depth, int node, int threads);
   std::vector<Node> nodes_;
   std::vector<int> order_;
 };
@@ -94,7 +100,11 @@ long long SelfIntersectionWorkBudget(long long num_triangles);
 
 /// Self-intersecting triangle pairs (sharing no vertex index; touching does not count), over a
 /// bounding-box tree; stops (complete = false) once `max_work` node and triangle pairs have been
-/// examined.
-SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work);
+/// examined, in depth-first order. The result does not depend on `threads`.
+SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work,
+                                             int threads = 1);
+
+/// CPUs this process may run on (its affinity mask, e.g. 1 under `taskset -c 0`), at least 1.
+int AvailableThreads();
 
 }  // namespace trigrasp::meshes::internal

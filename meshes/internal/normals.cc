@@ -5,11 +5,10 @@
 
 namespace trigrasp::meshes::internal {
 
-MeshNormals ComputeMeshNormals(const TriangleMesh& mesh, double crease_angle) {
+void ComputeMeshNormals(const TriangleMesh& mesh, double crease_angle, double* face, double* corner,
+                        int stride) {
   const int nt = mesh.num_triangles(), nv = mesh.num_vertices();
-  MeshNormals out;
   Eigen::Matrix3Xd weighted(3, nt);
-  out.face.resize(3, nt);
   for (int t = 0; t < nt; ++t) {
     const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
     const Eigen::Vector3d b = mesh.vertices.col(mesh.triangles(1, t));
@@ -17,8 +16,12 @@ MeshNormals ComputeMeshNormals(const TriangleMesh& mesh, double crease_angle) {
     const Eigen::Vector3d n = (b - a).cross(c - a);
     weighted.col(t) = n;  // |n| = 2 area: area weighting
     const double len = n.norm();
-    out.face.col(t) = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+    Eigen::Map<Eigen::Vector3d>(face + static_cast<size_t>(t) * stride) =
+        len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
   }
+  auto unit = [&](int t) {
+    return Eigen::Map<const Eigen::Vector3d>(face + static_cast<size_t>(t) * stride);
+  };
   // Vertex -> incident triangles (CSR).
   std::vector<int> start(nv + 1, 0);
   for (int t = 0; t < nt; ++t)
@@ -28,21 +31,20 @@ MeshNormals ComputeMeshNormals(const TriangleMesh& mesh, double crease_angle) {
   for (int t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) incident[fill[mesh.triangles(k, t)]++] = t;
   const double cos_crease = std::cos(crease_angle);
-  out.corner.resize(3, 3 * nt);
   for (int t = 0; t < nt; ++t) {
-    const Eigen::Vector3d nf = out.face.col(t);
+    const Eigen::Vector3d nf = unit(t);
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.triangles(k, t);
       Eigen::Vector3d s = Eigen::Vector3d::Zero();
       for (int i = start[v]; i < start[v + 1]; ++i) {
         const int o = incident[i];
-        if (out.face.col(o).dot(nf) >= cos_crease) s += weighted.col(o);
+        if (unit(o).dot(nf) >= cos_crease) s += weighted.col(o);
       }
       const double len = s.norm();
-      out.corner.col(3 * t + k) = len > 0 ? Eigen::Vector3d(s / len) : nf;
+      Eigen::Map<Eigen::Vector3d>(corner + static_cast<size_t>(t) * stride + 3 * k) =
+          len > 0 ? Eigen::Vector3d(s / len) : nf;
     }
   }
-  return out;
 }
 
 }  // namespace trigrasp::meshes::internal

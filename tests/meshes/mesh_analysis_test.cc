@@ -81,6 +81,30 @@ TEST(SelfIntersectionBudget, HugePileOfOverlappingTrianglesStopsAndSaysAtLeast) 
   EXPECT_LT(capped.work, budget + 3000);
 }
 
+TEST(SelfIntersectionBudget, ThreadsGiveTheSingleThreadedCountAndWork) {
+  // 300 x 300 crossing pairs among 600 triangles. Every pair is visited once in any order, so a
+  // check under its budget has the same count and work on any number of threads; a capped one is
+  // redone in order, so its lower bound is the single-threaded one too.
+  const TriangleMesh m = CrossingGrid(300);
+  const internal::SelfIntersectionCount one = internal::CountSelfIntersections(m, 1LL << 60, 1);
+  ASSERT_TRUE(one.complete);
+  EXPECT_EQ(one.count, 300 * 300);
+  const internal::SelfIntersectionCount capped_one = internal::CountSelfIntersections(m, 20000, 1);
+  ASSERT_FALSE(capped_one.complete);
+  for (const int threads : {2, 3, 8}) {
+    SCOPED_TRACE(threads);
+    const internal::SelfIntersectionCount r =
+        internal::CountSelfIntersections(m, 1LL << 60, threads);
+    EXPECT_TRUE(r.complete);
+    EXPECT_EQ(r.count, one.count);
+    EXPECT_EQ(r.work, one.work);
+    const internal::SelfIntersectionCount c = internal::CountSelfIntersections(m, 20000, threads);
+    EXPECT_FALSE(c.complete);
+    EXPECT_EQ(c.count, capped_one.count);
+    EXPECT_EQ(c.work, capped_one.work);
+  }
+}
+
 TEST(SelfIntersectionBudget, PlyWithOneFaceOfFiveThousandIndicesLoadsAndSaysAtLeast) {
   // The shape of the fuzz finding (tests/fuzz/crashes/mesh_ply/face_with_5005_indices_*.ply, now
   // rejected earlier as truncated), as a valid file: one polygon of 5000 indices cycling over the

@@ -1,0 +1,81 @@
+// Private geometry helpers: the AABB tree is the median-split tree whatever the thread count.
+#include "meshes/internal/geometry.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <vector>
+
+namespace trigrasp::meshes::internal {
+namespace {
+
+// The tree's definition built the plain way: depth-first, left subtree first; a node's box
+// bounds its boxes; split at the median centre along the longest side of the centres' box.
+struct Reference {
+  std::vector<AabbTree::Node> nodes;
+  std::vector<int> order;
+  int Build(const std::vector<Eigen::AlignedBox3d>& boxes, int begin, int end, int depth) {
+    const int index = static_cast<int>(nodes.size());
+    nodes.emplace_back();
+    Eigen::AlignedBox3d box, centres;
+    for (int i = begin; i < end; ++i) {
+      box.extend(boxes[order[i]]);
+      centres.extend(boxes[order[i]].center());
+    }
+    nodes[index].box = box;
+    if (end - begin <= AabbTree::kLeafSize || depth >= AabbTree::kMaxDepth - 2) {
+      nodes[index].begin = begin;
+      nodes[index].end = end;
+      return index;
+    }
+    int axis = 0;
+    centres.sizes().maxCoeff(&axis);
+    const int mid = (begin + end) / 2;
+    std::nth_element(
+        order.begin() + begin, order.begin() + mid, order.begin() + end,
+        [&](int a, int b) { return boxes[a].center()[axis] < boxes[b].center()[axis]; });
+    const int left = Build(boxes, begin, mid, depth + 1);
+    const int right = Build(boxes, mid, end, depth + 1);
+    nodes[index].left = left;
+    nodes[index].right = right;
+    return index;
+  }
+};
+
+TEST(AabbTreeTest, EqualsTheReferenceBuildForAnyThreadCount) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1), size(0, 0.05);
+  for (const int n : {1, 3, 4, 5, 9, 17, 100, 1000, 12345}) {
+    std::vector<Eigen::AlignedBox3d> boxes(n);
+    for (auto& b : boxes) {
+      const Eigen::Vector3d c(u(rng), u(rng), 0.1 * u(rng));
+      const Eigen::Vector3d h(size(rng), size(rng), size(rng));
+      b = Eigen::AlignedBox3d(c - h, c + h);
+    }
+    if (n > 50) boxes[7] = boxes[3];  // duplicate centres: ties in the median split
+    Reference ref;
+    ref.order.resize(n);
+    std::iota(ref.order.begin(), ref.order.end(), 0);
+    ref.Build(boxes, 0, n, 0);
+    for (const int threads : {1, 2, 3, 8}) {
+      SCOPED_TRACE(::testing::Message() << n << " boxes, " << threads << " threads");
+      const AabbTree tree(boxes, threads);
+      ASSERT_EQ(tree.nodes().size(), ref.nodes.size());
+      EXPECT_EQ(tree.order(), ref.order);
+      for (size_t i = 0; i < ref.nodes.size(); ++i) {
+        const auto &a = tree.nodes()[i], &b = ref.nodes[i];
+        EXPECT_EQ(a.left, b.left);
+        EXPECT_EQ(a.right, b.right);
+        EXPECT_EQ(a.begin, b.begin);
+        EXPECT_EQ(a.end, b.end);
+        EXPECT_EQ(a.box.min(), b.box.min());
+        EXPECT_EQ(a.box.max(), b.box.max());
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::meshes::internal

@@ -5,14 +5,20 @@
 //  - BM_ContactQuery_MeshSize/T: sphere tessellations of about T = 1k ... 200k triangles.
 //  - BM_RayShoot_ConeEdges/m: three fixed contacts, m = 4 ... 16 cone edges.
 //  - BM_ContactQuery_Threads: throughput with 1 and 2 threads (real time), 10k triangles.
+// With --scans (scan_scaling.h): loading, analysis, fitting and whole-process info / plan on
+// full-resolution meshes, written to benchmarks/results/scaling/scans.md.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 
+#include "benchmarks/planner/scan_scaling.h"
 #include "meshes/object_model.h"
 #include "meshes/primitives.h"
 #include "quality/contact.h"
@@ -103,3 +109,19 @@ BENCHMARK(BM_ContactQuery_Threads)->Threads(1)->Threads(2)->UseRealTime();
 
 }  // namespace
 }  // namespace trigrasp::benchmarks
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scans") {
+    try {
+      return trigrasp::benchmarks::RunScanScaling(argc - 1, argv + 1);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scaling_benchmark: %s\n", e.what());
+      return 2;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -17,6 +17,7 @@
 #include "json/viewer_page.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
+#include "planning/optimizer.h"
 #include "planning/plan_request.h"
 #include "planning/planner.h"
 #include "taxonomy/grasp_type.h"
@@ -61,6 +62,8 @@ struct PlanArgs {
   int rounds = 10;
   double perturbation = 0.05;
   double j_threshold = 0.1;
+  // Optimiser.
+  std::string stages = "nlopt,ipopt";
 };
 
 // The CLI's name for a request field or planner a library message starts with ("friction: ..."
@@ -89,6 +92,11 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
   options.random.max_rounds = a.rounds;
   options.random.perturbation = a.perturbation;
   options.random.j_threshold = a.j_threshold;
+  try {
+    options.optimize.stages = planning::ParseStages(a.stages);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--") + e.what());
+  }
   std::vector<taxonomy::GraspType> types;
   try {
     types = taxonomy::ParseGraspTypeList(a.grasp_types);
@@ -142,6 +150,10 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
                 "The object rests on the plane z = min z of the mesh; the hand stays above it");
   cmd->add_option("--out", a->out, "Write the JSON here (atomically) instead of stdout");
   cmd->add_option("--html", a->html, "Also write a self-contained viewer page here");
+  cmd->add_option("--stages", a->stages,
+                  "optimize: local improvers after the sampler, a comma list of nlopt (BOBYQA "
+                  "over the preform) and ipopt (the NLP over preform, wrist and joints), or none")
+      ->capture_default_str();
   cmd->add_option("--trials", a->trials, "random: N, evaluations per grasp type and round")
       ->capture_default_str();
   cmd->add_option("--rounds", a->rounds, "random: passes over the grasp types")

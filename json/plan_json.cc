@@ -81,9 +81,9 @@ nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
       settings["j_threshold"] = options.random.j_threshold;
       break;
     case planning::PlannerKind::kOptimize:
+      settings["stages"] = planning::StagesName(options.optimize.stages);
       settings["nlopt_algorithm"] =
           std::string(opt::NloptAlgorithmName(options.optimize.nlopt_algorithm));
-      settings["ipopt_stage"] = options.optimize.run_ipopt_stage;
       break;
   }
   return settings;

@@ -29,8 +29,8 @@ nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
 /// @brief The contract §7 `settings` block of a plan: friction, cone_edges, seed,
 /// time_limit_ms and max_evaluations (null when 0), table (with z_table when set), grasp_types
 /// (the ones tried: PlanRequest::GraspTypesToTry), and the chosen planner's knobs (random:
-/// trials_per_type, max_rounds, perturbation, j_threshold; optimize: nlopt_algorithm,
-/// ipopt_stage).
+/// trials_per_type, max_rounds, perturbation, j_threshold; optimize: stages ("nlopt,ipopt",
+/// planning::StagesName), nlopt_algorithm).
 nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
                                   const planning::PlannerOptions& options);
 

@@ -8,6 +8,7 @@
 #include <exception>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include "opt/internal/margin_core.h"
 #include "opt/internal/nnls.h"
@@ -97,13 +98,14 @@ class MarginTnlp : public Ipopt::TNLP {
       x_l[nz + k] = 0.0;
       x_u[nz + k] = gauge ? 1e19 : 1.0;
     }
-    if (!gauge) {
+    const bool ray_parameter = !gauge && !core_.envelope();
+    if (ray_parameter) {
       x_l[n - 1] = settings_.t_min;
       x_u[n - 1] = settings_.t_max;
     }
     const int r0 = core_.first_problem_row();
     for (int i = 0; i < r0; ++i) g_l[i] = g_u[i] = 0.0;
-    if (!gauge) g_l[6] = g_u[6] = 1.0;
+    if (ray_parameter) g_l[6] = g_u[6] = 1.0;
     const int ng = m - r0;
     Eigen::VectorXd gl(ng), gu(ng);
     core_.problem()->GetConstraintBounds(&gl, &gu);
@@ -120,6 +122,7 @@ class MarginTnlp : public Ipopt::TNLP {
     if (!init_x) return false;
     const int nz = core_.num_params(), nw = core_.num_wrenches();
     for (int j = 0; j < nz; ++j) x[j] = z0_[j];
+    if (core_.envelope()) return true;
     for (int k = 0; k < nw; ++k) x[nz + k] = 1.0 / nw;
     if (core_.gauge()) {
       // Any μ ≥ 0 with Σ μ_k (w_k − P) = −P (NNLS), shifted by ε·1 into the interior.
@@ -158,9 +161,10 @@ class MarginTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Number* g) override {
+  bool eval_g(Index n, const Number* x, bool /*new_x*/, Index m, Number* g) override {
     if (!core_.Update(x)) return false;
     core_.Constraints(g);
+    TrackFeasible(n, x, m, g);
     return true;
   }
 
@@ -193,7 +197,25 @@ class MarginTnlp : public Ipopt::TNLP {
                              Number /*alpha_pr*/, Index /*ls_trials*/,
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    if (settings_.stop && settings_.stop()) return false;
     return std::chrono::steady_clock::now() < deadline_;
+  }
+
+  // Keeps the feasible point with the lowest objective among those evaluated.
+  void TrackFeasible(Index n, const Number* x, Index m, const Number* g) {
+    if (static_cast<Index>(g_lower_.size()) != m) {
+      g_lower_.resize(m);
+      g_upper_.resize(m);
+      std::vector<Number> xl(n), xu(n);
+      get_bounds_info(n, xl.data(), xu.data(), m, g_lower_.data(), g_upper_.data());
+    }
+    double viol = 0;
+    for (Index i = 0; i < m; ++i) viol = std::max({viol, g_lower_[i] - g[i], g[i] - g_upper_[i]});
+    if (viol > settings_.feasibility_tolerance) return;
+    const double f = core_.Objective();
+    if (out_->best_feasible_z.size() > 0 && !(f < out_->best_feasible_objective)) return;
+    out_->best_feasible_z = Eigen::Map<const Eigen::VectorXd>(x, core_.num_params());
+    out_->best_feasible_objective = f;
   }
 
   void finalize_solution(Ipopt::SolverReturn /*status*/, Index /*n*/, const Number* x,
@@ -224,133 +246,7 @@ class MarginTnlp : public Ipopt::TNLP {
   Eigen::VectorXd z0_;
   MarginSolution* out_;
   std::chrono::steady_clock::time_point deadline_;
-};
-
-// Feasibility restoration: z nearest to z0 (scaled) satisfying the problem's rows g(z).
-//   minimise ½ Σ_j ((z_j − z0_j)/scale_j)²  subject to  g_lower ≤ g(z) ≤ g_upper, z bounds.
-class FeasibilityTnlp : public Ipopt::TNLP {
- public:
-  FeasibilityTnlp(MarginProblem* problem, const MarginSettings& settings, const Eigen::VectorXd& z0,
-                  const Eigen::VectorXd& scale, MarginSolution* out)
-      : problem_(problem), settings_(settings), z0_(z0), out_(out) {
-    w_ = scale.cwiseAbs2().cwiseInverse();
-    nz_ = problem->num_params();
-    ng_ = problem->num_constraints();
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(settings.time_limit_s));
-  }
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = nz_;
-    m = ng_;
-    nnz_jac_g = nz_ * ng_;
-    nnz_h_lag = nz_;
-    index_style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Index /*n*/, Number* x_l, Number* x_u, Index /*m*/, Number* g_l,
-                       Number* g_u) override {
-    Eigen::VectorXd zl(nz_), zu(nz_), gl(ng_), gu(ng_);
-    problem_->GetBounds(&zl, &zu);
-    problem_->GetConstraintBounds(&gl, &gu);
-    for (int j = 0; j < nz_; ++j) {
-      x_l[j] = zl[j];
-      x_u[j] = zu[j];
-    }
-    for (int i = 0; i < ng_; ++i) {
-      g_l[i] = gl[i];
-      g_u[i] = gu[i];
-    }
-    return true;
-  }
-  bool get_starting_point(Index /*n*/, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
-    if (!init_x) return false;
-    for (int j = 0; j < nz_; ++j) x[j] = z0_[j];
-    return true;
-  }
-  bool eval_f(Index /*n*/, const Number* x, bool /*new_x*/, Number& f) override {
-    f = 0;
-    for (int j = 0; j < nz_; ++j) f += 0.5 * w_[j] * (x[j] - z0_[j]) * (x[j] - z0_[j]);
-    return true;
-  }
-  bool eval_grad_f(Index /*n*/, const Number* x, bool /*new_x*/, Number* g) override {
-    for (int j = 0; j < nz_; ++j) g[j] = w_[j] * (x[j] - z0_[j]);
-    return true;
-  }
-  bool eval_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Number* g) override {
-    if (!Update(x)) return false;
-    for (int i = 0; i < ng_; ++i) g[i] = g_[i];
-    return true;
-  }
-  bool eval_jac_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Index /*nele*/,
-                  Index* iRow, Index* jCol, Number* values) override {
-    if (values == nullptr) {
-      int e = 0;
-      for (int i = 0; i < ng_; ++i) {
-        for (int j = 0; j < nz_; ++j, ++e) {
-          iRow[e] = i;
-          jCol[e] = j;
-        }
-      }
-      return true;
-    }
-    if (!Update(x)) return false;
-    int e = 0;
-    for (int i = 0; i < ng_; ++i) {
-      for (int j = 0; j < nz_; ++j, ++e) values[e] = dg_(i, j);
-    }
-    return true;
-  }
-  bool eval_h(Index /*n*/, const Number* /*x*/, bool /*new_x*/, Number obj_factor, Index /*m*/,
-              const Number* /*lambda*/, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
-              Index* jCol, Number* values) override {
-    // Objective Hessian exactly; the constraints' second derivatives are not formed.
-    for (int j = 0; j < nz_; ++j) {
-      if (values == nullptr) {
-        iRow[j] = jCol[j] = j;
-      } else {
-        values[j] = obj_factor * w_[j] + settings_.proximal_weight;
-      }
-    }
-    return true;
-  }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
-                             Number, Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
-    return std::chrono::steady_clock::now() < deadline_;
-  }
-  void finalize_solution(Ipopt::SolverReturn, Index /*n*/, const Number* x, const Number*,
-                         const Number*, Index /*m*/, const Number* g, const Number*, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    out_->z = Eigen::Map<const Eigen::VectorXd>(x, nz_);
-    Eigen::VectorXd gl(ng_), gu(ng_);
-    problem_->GetConstraintBounds(&gl, &gu);
-    double viol = 0;
-    for (int i = 0; i < ng_; ++i) viol = std::max({viol, gl[i] - g[i], g[i] - gu[i]});
-    out_->max_constraint_violation = viol;
-    out_->solved = true;
-  }
-
- private:
-  bool Update(const Number* x) {
-    const Eigen::Map<const Eigen::VectorXd> z(x, nz_);
-    if (have_ && z == z_) return ok_;
-    z_ = z;
-    have_ = true;
-    ok_ = problem_->Evaluate(z_, &contacts_, &g_, &dg_);
-    return ok_;
-  }
-  MarginProblem* problem_;
-  MarginSettings settings_;
-  Eigen::VectorXd z0_, w_, z_, g_;
-  Eigen::MatrixXd dg_;
-  std::vector<ContactJet> contacts_;
-  bool have_ = false, ok_ = false;
-  int nz_ = 0, ng_ = 0;
-  MarginSolution* out_;
-  std::chrono::steady_clock::time_point deadline_;
+  std::vector<Number> g_lower_, g_upper_;
 };
 
 // MUMPS (sequential) keeps Fortran SAVE state and is not re-entrant: one solve at a time.
@@ -379,13 +275,32 @@ void RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const MarginSettings& se
     opts->SetNumericValue("tol", settings.tolerance);
     opts->SetNumericValue("constr_viol_tol", settings.constraint_tolerance);
     // Stop at an acceptable point early: the acceptance check, not Ipopt's KKT error, decides.
-    opts->SetNumericValue("acceptable_tol", 1e-2);
-    opts->SetIntegerValue("acceptable_iter", 3);
+    opts->SetNumericValue("acceptable_tol", settings.acceptable_tolerance);
+    opts->SetIntegerValue("acceptable_iter", settings.acceptable_iterations);
     opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
-    opts->SetStringValue("mu_strategy", "adaptive");
+    opts->SetNumericValue("mu_init", settings.mu_init);
+    opts->SetNumericValue("mu_max", settings.mu_max);
+    switch (settings.mu_strategy) {
+      case MarginMuStrategy::kAdaptive:
+        opts->SetStringValue("mu_strategy", "adaptive");
+        break;
+      case MarginMuStrategy::kAdaptiveProbing:
+        opts->SetStringValue("mu_strategy", "adaptive");
+        opts->SetStringValue("mu_oracle", "probing");
+        break;
+      case MarginMuStrategy::kAdaptiveLoqo:
+        opts->SetStringValue("mu_strategy", "adaptive");
+        opts->SetStringValue("mu_oracle", "loqo");
+        break;
+      case MarginMuStrategy::kMonotone:
+        opts->SetStringValue("mu_strategy", "monotone");
+        break;
+    }
     opts->SetNumericValue("bound_push", 1e-6);
     opts->SetNumericValue("bound_frac", 1e-6);
-    opts->SetStringValue("hessian_approximation", "exact");
+    opts->SetStringValue("hessian_approximation", settings.hessian == MarginHessian::kGaussNewton
+                                                      ? "exact"
+                                                      : "limited-memory");
     // A name that never exists, so an ipopt.opt in the working directory cannot interfere.
     const std::string no_file = "trigrasp-no-ipopt-options-file.opt.none";
     std::lock_guard<std::mutex> lock(MumpsMutex());
@@ -425,21 +340,6 @@ MarginSolution IpoptBackend::Solve(MarginProblem* problem, const MarginSettings&
   MarginSolution out;
   out.z = z0;
   RunIpopt(new MarginTnlp(problem, settings, z0, &out), settings, &out);
-  return out;
-}
-
-MarginSolution IpoptBackend::SolveFeasibility(MarginProblem* problem,
-                                              const MarginSettings& settings,
-                                              const Eigen::VectorXd& z0,
-                                              const Eigen::VectorXd& scale) {
-  CheckStart(problem, z0, "IpoptBackend::SolveFeasibility");
-  if (scale.size() != z0.size() || !(scale.array() > 0).all()) {
-    throw std::invalid_argument(
-        "IpoptBackend::SolveFeasibility: scale must be positive, size of z0");
-  }
-  MarginSolution out;
-  out.z = z0;
-  RunIpopt(new FeasibilityTnlp(problem, settings, z0, scale, &out), settings, &out);
   return out;
 }
 

@@ -26,6 +26,10 @@ struct MarginSolution {
   Eigen::VectorXd lambda;  ///< Final λ (ray parameter) or μ (gauge), N entries.
   double t = 0;  ///< Final t = s/d (1/Σμ for the gauge form); the solver's value, never reported.
   double max_constraint_violation = 0;  ///< Largest violation of the side constraints g at z.
+  /// The best feasible iterate seen (settings.feasibility_tolerance; lowest objective), empty
+  /// when none was feasible, with its objective (−J_normalized, φ or −log t).
+  Eigen::VectorXd best_feasible_z;
+  double best_feasible_objective = 0;
   IpoptBackendDetails details;
 };
 
@@ -36,19 +40,12 @@ class IpoptBackend {
   /// Always true in this build (Ipopt is a required dependency).
   static bool is_available();
 
-  /// Maximises the margin from z0 with λ = 1/N and t = t_min (the ray rows then hold up to
-  /// t_min·|P|, whatever z0 is).
-  /// Catches every Ipopt failure and reports it in details.
+  /// Maximises the margin from z0 (the multipliers warm-started from the ray-shooting LP at z0
+  /// when settings.warm_start_lp, else λ = 1/N, t = t_min). Catches every Ipopt failure and
+  /// reports it in details.
   /// @throws std::invalid_argument when z0 has the wrong size.
   static MarginSolution Solve(MarginProblem* problem, const MarginSettings& settings,
                               const Eigen::VectorXd& z0);
-
-  /// Feasibility restoration: the z nearest to z0 in the scaled norm |(z − z0)/scale| that
-  /// satisfies the problem's side constraints g (no margin rows). Hessian: the objective's exact
-  /// diagonal (constraint curvature not formed). `t` and `lambda` of the result are unset.
-  /// @throws std::invalid_argument on a size mismatch or a non-positive scale.
-  static MarginSolution SolveFeasibility(MarginProblem* problem, const MarginSettings& settings,
-                                         const Eigen::VectorXd& z0, const Eigen::VectorXd& scale);
 };
 
 }  // namespace trigrasp::opt

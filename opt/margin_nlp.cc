@@ -23,6 +23,12 @@ MarginCore::MarginCore(MarginProblem* problem, const MarginSettings& settings)
   }
   nw_ = nc_ * m_;
   gauge_ = settings.formulation == MarginFormulation::kGauge;
+  envelope_ = settings.formulation == MarginFormulation::kEnvelope;
+  if (envelope_) {
+    workspace_ = std::make_unique<quality::RayShootingWorkspace>(std::max(nc_, 2), std::max(m_, 3));
+    qcontacts_.resize(nc_);
+    dJn_dz_.setZero(nz_);
+  }
   coef_.setZero(nw_);
   x_cache_.assign(num_variables(), 0.0);
   contacts_.resize(nc_);
@@ -46,10 +52,11 @@ bool MarginCore::Update(const double* x) {
   std::copy(x, x + n, x_cache_.begin());
   cache_valid_ = true;
   z_ = Eigen::Map<const Eigen::VectorXd>(x, nz_);
-  lambda_ = Eigen::Map<const Eigen::VectorXd>(x + nz_, nw_);
-  t_ = gauge_ ? 0.0 : x[nz_ + nw_];
   cache_ok_ = problem_->Evaluate(z_, &contacts_, &g_, &dg_dz_);
   if (!cache_ok_) return false;
+  if (envelope_) return UpdateEnvelope();
+  lambda_ = Eigen::Map<const Eigen::VectorXd>(x + nz_, nw_);
+  t_ = gauge_ ? 0.0 : x[nz_ + nw_];
   dP_dz_.setZero();
   for (int c = 0; c < nc_; ++c) {
     const ContactJet& cj = contacts_[c];
@@ -71,12 +78,33 @@ bool MarginCore::Update(const double* x) {
   return true;
 }
 
+bool MarginCore::UpdateEnvelope() {
+  quality::QualityOptions q;
+  q.friction = settings_.wrench.friction;
+  q.cone_edges = m_;
+  quality::WrenchFrame frame;
+  frame.center = settings_.wrench.center;
+  frame.torque_scale = settings_.wrench.torque_scale;
+  for (int c = 0; c < nc_; ++c) qcontacts_[c] = {contacts_[c].p_OC, contacts_[c].nhat_OC};
+  shot_ = quality::RayShoot(qcontacts_.data(), nc_, q, frame, workspace_.get(), true);
+  dJn_dz_.setZero();
+  for (int c = 0; c < nc_; ++c) {
+    const Eigen::Matrix<double, 6, 1> gc = shot_.dJn_dcontact.col(c);
+    dJn_dz_.noalias() += contacts_[c].dp_dz.transpose() * gc.head<3>();
+    dJn_dz_.noalias() += contacts_[c].dn_dz.transpose() * gc.tail<3>();
+  }
+  cache_ok_ = std::isfinite(shot_.J_normalized);
+  return cache_ok_;
+}
+
 double MarginCore::Objective() const {
+  if (envelope_) return -shot_.J_normalized;
   if (gauge_) return lambda_.sum();  // φ = Σ μ = d/s = 1/t
   return settings_.log_objective ? -std::log(std::max(t_, 1e-300)) : -t_;
 }
 
 double MarginCore::margin_t() const {
+  if (envelope_) return shot_.t;
   if (!gauge_) return t_;
   const double phi = lambda_.sum();
   return phi > 0 ? 1.0 / phi : std::numeric_limits<double>::infinity();
@@ -85,7 +113,9 @@ double MarginCore::margin_t() const {
 void MarginCore::ObjectiveGradient(double* grad) const {
   const int n = num_variables();
   std::fill(grad, grad + n, 0.0);
-  if (gauge_) {
+  if (envelope_) {
+    for (int j = 0; j < nz_; ++j) grad[j] = -dJn_dz_[j];
+  } else if (gauge_) {
     for (int k = 0; k < nw_; ++k) grad[nz_ + k] = 1.0;
   } else {
     grad[n - 1] = settings_.log_objective ? -1.0 / t_ : -1.0;
@@ -93,6 +123,10 @@ void MarginCore::ObjectiveGradient(double* grad) const {
 }
 
 void MarginCore::Constraints(double* g) const {
+  if (envelope_) {
+    for (int i = 0; i < ng_; ++i) g[i] = g_[i];
+    return;
+  }
   Eigen::Matrix<double, 6, 1> ray = w_ * coef_;
   for (int i = 0; i < 6; ++i) g[i] = ray[i];
   int r = 6;
@@ -103,6 +137,15 @@ void MarginCore::Constraints(double* g) const {
 void MarginCore::JacobianStructure(int* rows, int* cols) const {
   int e = 0;
   const int n = num_variables();
+  if (envelope_) {
+    for (int i = 0; i < ng_; ++i) {
+      for (int j = 0; j < nz_; ++j, ++e) {
+        rows[e] = i;
+        cols[e] = j;
+      }
+    }
+    return;
+  }
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < n; ++j, ++e) {
       rows[e] = i;
@@ -126,6 +169,13 @@ void MarginCore::JacobianStructure(int* rows, int* cols) const {
 }
 
 void MarginCore::JacobianValues(double* values) const {
+  if (envelope_) {
+    int e = 0;
+    for (int i = 0; i < ng_; ++i) {
+      for (int j = 0; j < nz_; ++j, ++e) values[e] = dg_dz_(i, j);
+    }
+    return;
+  }
   Eigen::Matrix<double, 6, Eigen::Dynamic> d_dz =
       Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nz_);
   for (int k = 0; k < nw_; ++k) d_dz += coef_[k] * dw_dz_[k];
@@ -152,6 +202,7 @@ void MarginCore::HessianStructure(int* rows, int* cols) const {
     rows[e] = j;
     cols[e] = j;
   }
+  if (envelope_) return;
   for (int k = 0; k < nw_; ++k) {
     for (int j = 0; j < nz_; ++j, ++e) {
       rows[e] = nz_ + k;
@@ -173,6 +224,7 @@ void MarginCore::HessianValues(double sigma, const double* y, double* values) co
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> y_ray(y);
   int e = 0;
   for (int j = 0; j < nz_; ++j, ++e) values[e] = settings_.proximal_weight;
+  if (envelope_) return;  // the LP's curvature is not formed
   // ray parameter: ∂²(yᵀG)/∂λ_k∂z = yᵀ ∂w_k/∂z, ∂²(yᵀG)/∂t∂z = yᵀ ∂P/∂z;
   // gauge:         ∂²(yᵀG)/∂μ_k∂z = yᵀ (∂w_k/∂z − ∂P/∂z).
   const Eigen::RowVectorXd row_t = y_ray.transpose() * dP_dz_;
@@ -206,6 +258,9 @@ bool EvaluateMarginNlp(MarginProblem* problem, const MarginSettings& settings,
   core.JacobianValues(values.data());
   out->jacobian.setZero(core.num_constraints(), core.num_variables());
   for (size_t e = 0; e < values.size(); ++e) out->jacobian(rows[e], cols[e]) += values[e];
+  out->objective = core.Objective();
+  out->objective_gradient.resize(core.num_variables());
+  core.ObjectiveGradient(out->objective_gradient.data());
   return true;
 }
 

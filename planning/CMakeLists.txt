@@ -4,6 +4,12 @@ trigrasp_library(planning
   SOURCES
     acceptance.cc
     grasp_set.cc
+    internal/contact_jacobians.cc
+    internal/grasp_nlp.cc
+    internal/hand_stage.cc
+    internal/nlp_polish.cc
+    internal/query_budget.cc
+    internal/sampler.cc
     optimizer.cc
     plan_request.cc
     plan_result.cc
@@ -14,6 +20,7 @@ trigrasp_library(planning
   DEPS
     Eigen3::Eigen
     trigrasp::kinematics
+    trigrasp::math
     trigrasp::meshes
     trigrasp::opt
     trigrasp::quality

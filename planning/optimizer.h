@@ -2,116 +2,144 @@
 /// @file
 /// The optimising planner, `trigrasp plan --planner optimize`: PlanOptimize(request, options).
 ///
-/// Per taxonomy seed (grasp type × preform variant of the object's virtual primitive):
-///  1. screening — J_normalized at the preform's central θ and at a few uniform samples;
-///  2. NLopt stage — the best seeds maximise J_normalized over θ (contacts by ray casting,
-///     quality::RayShoot), derivative-free (BOBYQA by default) or SLSQP with gradients;
-///  3. hand stage — the random planner's IK realisation (RealizeGrasp) and the shared
-///     acceptance check at θ*; when θ* is not accepted (common on small or round objects: the
-///     contact-only optimum spreads the contacts beyond what the fingers span) a hand-aware θ
-///     search, BOBYQA on the realised merit (J_normalized when accepted, else a penalty that
-///     falls with the relative violation of the acceptance limits); when it is, a short climb of
-///     J among the accepted grasps around it. Optionally (off by default) Ipopt restores
-///     feasibility over (ξ, q) — reach, facing, collision and table rows, joint limits as bounds
-///     — and then the margin NLP maximises t = s/d under the same rows
-///     (opt/margin_nlp.h, opt/internal/hand_margin_problem.h);
-///  4. the reported grasp's quality is recomputed from its final contacts with
-///     quality::EvaluateGraspQuality, and the grasp must pass CheckAcceptance.
+/// A multi-start explorer and two local improvers, scheduled so that more budget always buys
+/// at least the answer of less:
+///  - explorer — the paper's sampler (rounds over the grasp types; per type a chain of a random
+///    variant and θ, then perturbations around the chain's best), every sample one quality
+///    evaluation of its ray-cast contacts. A sample is realised on the hand (IK + acceptance)
+///    only when its contacts are force closure and their J_normalized beats the best accepted
+///    grasp so far (the realised grasp keeps the contacts, so nothing else can improve it);
+///    ties of J (a box pinch, J = ∞ on a sphere) are realised and broken by ε;
+///  - `nlopt` stage — BOBYQA over θ from the best accepted grasps, every point realised under
+///    the same rule (derivative-free, on the realised grasp);
+///  - `ipopt` stage — one NLP over (θ, wrist pose ξ, joints q) maximising the ray-shooting margin
+///    (gauge form) under reach, collision, self-collision and table rows with exact first
+///    derivatives (planning/internal/grasp_nlp.h), warm-started from the best accepted grasps;
+///    its solution counts only when the acceptance check accepts it.
+/// With a time or evaluation limit the explorer and the improvers share the budget (the
+/// improvers at most improve_share of the work) until it is used up; without one the explorer
+/// stops after a fixed amount of work and the best grasps are improved once, so the answer does
+/// not depend on the machine's speed. The reported quality is recomputed from the final contacts
+/// with quality::EvaluateGraspQuality and the grasp re-checked by CheckAcceptance (exact
+/// measures).
 
+#include <optional>
 #include <string>
-#include <utility>
+#include <string_view>
 #include <vector>
 
 #include "opt/ipopt_backend.h"
+#include "opt/margin_nlp.h"
 #include "opt/nlopt_backend.h"
 #include "planning/plan_request.h"
 #include "planning/plan_result.h"
-#include "taxonomy/grasp_type.h"
 
 namespace trigrasp::planning {
 
-/// The optimiser's own knobs (the common settings are in the PlanRequest). The time and
-/// evaluation budgets of the request are split: the θ stage uses at most half of each, the hand
-/// stage the rest; no new work starts once the time is up, and Ipopt checks it every iteration.
-/// With a time limit the hand stage keeps searching from new starts until it is used up.
-struct OptimizerOptions {
-  // ---- Stages ----
-  bool run_nlopt_stage = true;  ///< Off: the screened θ go to the hand stage directly.
-  /// Ipopt feasibility restoration when the IK realisation fails acceptance: the configuration
-  /// nearest the (normal-matched) IK solution that meets reach (pads on the surface), facing,
-  /// collision and table rows. Off by default: on the benchmark objects it never turned a
-  /// rejected seed into the returned grasp, and cost 5-10x the query time. Its rows use the
-  /// point-with-friction cone (request.quality.model must be kPointWithFriction).
-  bool run_ipopt_stage = false;
-  /// Then the Ipopt margin NLP (gauge form) from the feasible point. Off by default: on the
-  /// primitives it did not raise J from the feasible point within 25 iterations; the grasp it
-  /// returns is used only when it is accepted and better.
-  bool run_ipopt_margin = false;
-  opt::NloptAlgorithm nlopt_algorithm = opt::NloptAlgorithm::kBobyqa;
-  int screening_samples = 3;            ///< Uniform θ samples per seed besides the central θ.
-  int nlopt_seeds = 4;                  ///< Seeds (best screened) the NLopt stage optimises.
-  int nlopt_evaluations_per_seed = 40;  ///< NLopt max_eval per seed.
-  /// Seeds probed per wave of the hand stage (θ* realised: one IK + acceptance each).
-  int hand_probe_seeds = 6;
-  int hand_stage_seeds = 2;  ///< At most this many accepted probes get the climb of J.
-  /// Hand-aware θ search (BOBYQA on the realised merit: IK + acceptance per evaluation) from a
-  /// seed's θ* when θ* itself is not accepted; 0 = off.
-  int hand_search_evaluations = 40;
-  /// The same search from an accepted θ*, climbing J among accepted grasps; 0 = off.
-  int hand_improve_evaluations = 12;
-  /// BOBYQA's initial step of the hand-aware search, fraction of each parameter's range.
-  double hand_search_step_fraction = 0.1;
-  int ipopt_max_iterations = 25;  ///< Ipopt max_iter per solve.
-  /// Collision allowance δ of the Ipopt rows (below acceptance.max_penetration_m to leave a
-  /// margin).
-  double ipopt_penetration_allowance_m = 5e-4;
-  /// Checks every field; on failure writes "field: problem" into *error.
-  bool IsValid(std::string* error) const;
+/// The optimiser's local improvers (`--stages`); the explorer always runs.
+struct OptimizerStages {
+  bool nlopt = true;  ///< BOBYQA over θ on the realised grasp.
+  bool ipopt = true;  ///< The grasp NLP over (θ, ξ, q).
 };
 
-/// What happened to one taxonomy seed.
-struct SeedOutcome {
-  taxonomy::GraspType type = taxonomy::GraspType::kSpherical;
-  int variant = 0;
-  std::vector<std::pair<std::string, double>> preform;  ///< θ after the NLopt stage (described).
-  double screened_J_normalized = -1;     ///< Best J_normalized of the screening samples.
-  bool optimized = false;                ///< Went through the NLopt stage.
-  double nlopt_J_normalized = -1;        ///< After the NLopt stage (= screened if not optimized).
-  opt::NloptBackendDetails nlopt;        ///< Raw NLopt outcome (when optimized).
-  bool hand_stage = false;               ///< Went through the hand stage.
-  opt::NloptBackendDetails hand_search;  ///< Raw NLopt outcome of the hand-aware θ search.
-  bool ik_reachable = false;             ///< IK put every pad within max_reach_error_m.
-  double ik_max_residual_m = 0;
-  bool ipopt_run = false;
-  opt::IpoptBackendDetails ipopt;  ///< Raw Ipopt outcome (when ipopt_run).
-  double final_J = -1;             ///< Quality library J of the seed's best grasp (hand stage).
-  bool accepted = false;           ///< The seed produced an accepted grasp.
-  std::string reason;              ///< Why not accepted (or which stage won).
+/// "nlopt,ipopt", "nlopt", "ipopt" or "none".
+std::string StagesName(const OptimizerStages& stages);
+
+/// @brief Parses a comma list of stage names ("nlopt", "ipopt"), or "none".
+/// @throws std::invalid_argument "stages: unknown stage 'X' (nlopt, ipopt, none)".
+OptimizerStages ParseStages(std::string_view list);
+
+/// Which stage produced a grasp.
+enum class GraspOrigin { kSampler, kNlopt, kIpopt };
+
+/// "sampler", "nlopt", "ipopt".
+std::string_view GraspOriginName(GraspOrigin origin);
+
+/// The optimiser's own knobs (the common settings are in the PlanRequest).
+struct OptimizerOptions {
+  OptimizerStages stages;
+  // ---- Explorer (the paper's sampler) ----
+  int trials_per_chain = 20;   ///< Samples per chain (the paper's N).
+  double perturbation = 0.05;  ///< Perturbation std. dev., fraction of each parameter's range.
+  /// Without a limit: the explorer stops after this many quality evaluations once a grasp is
+  /// accepted, and after unlimited_max_evaluations in any case.
+  int unlimited_evaluations = 300;
+  int unlimited_max_evaluations = 800;
+  /// Without a limit: how many of the best accepted grasps the improvers start from.
+  int unlimited_improvements = 1;
+  // ---- Schedule with a limit ----
+  /// Largest share of the work (a deterministic cost estimate: samples, realisations, NLP
+  /// evaluations) the improvers may take while the explorer could go on.
+  double improve_share = 0.5;
+  /// Improvers start only from the best this many accepted grasps.
+  int improve_pool = 2;
+  // ---- nlopt stage ----
+  opt::NloptAlgorithm nlopt_algorithm = opt::NloptAlgorithm::kBobyqa;  ///< Derivative-free.
+  int nlopt_evaluations = 20;                                          ///< Evaluations per climb.
+  double nlopt_step_fraction = 0.05;  ///< Initial step, fraction of each parameter's range.
+  // ---- ipopt stage ----
+  /// How the margin enters the NLP (opt/margin_nlp.h): the gauge LP in the variables, or the
+  /// envelope of J_normalized.
+  opt::MarginFormulation ipopt_formulation = opt::MarginFormulation::kGauge;
+  int ipopt_max_iterations = 15;  ///< Ipopt max_iter per solve.
+  double ipopt_tolerance = 1e-5;  ///< Ipopt tol.
+  opt::MarginHessian ipopt_hessian = opt::MarginHessian::kGaussNewton;
+  opt::MarginMuStrategy ipopt_mu_strategy = opt::MarginMuStrategy::kAdaptive;
+  /// Active-set refinements after the first solve of a polish.
+  int ipopt_refinements = 2;
+  /// Collision allowance δ of the NLP rows, as a fraction of acceptance.max_penetration_m (the
+  /// rest is the margin for points outside the active set).
+  double ipopt_penetration_fraction = 0.5;
+  /// Checks every field; on failure writes "field: problem" into *error.
+  bool IsValid(std::string* error) const;
 };
 
 /// Summary counters (Ceres-style).
 struct OptimizerSummary {
   double time_ms = 0;
-  double nlopt_stage_ms = 0;     ///< Screening + NLopt.
-  double hand_stage_ms = 0;      ///< IK + Ipopt + acceptance.
-  long quality_evaluations = 0;  ///< quality::RayShoot calls (screening + NLopt + checks).
-  long nlopt_evaluations = 0;
-  long ipopt_iterations = 0;
+  double explore_ms = 0;         ///< Explorer (samples and their realisations).
+  double nlopt_ms = 0;           ///< nlopt stage.
+  double ipopt_ms = 0;           ///< ipopt stage (solves and their acceptance checks).
+  long quality_evaluations = 0;  ///< Ray-shooting evaluations of contact sets, every stage.
+  long samples = 0;              ///< Explorer samples (ray misses included).
+  int chains = 0;                ///< Explorer chains (fresh random θ).
+  long realizations = 0;         ///< IK realisations + acceptance checks (explorer and nlopt).
   long ik_iterations = 0;
-  long realizations = 0;    ///< IK realisations (+ acceptance checks) of the hand-aware search.
-  int seeds_total = 0;      ///< Seeds (type × variant) screened.
-  int seeds_optimized = 0;  ///< Seeds through the NLopt stage.
+  int nlopt_runs = 0;
+  long nlopt_evaluations = 0;
+  int ipopt_polishes = 0;  ///< Polishes started.
+  int ipopt_improved = 0;  ///< Polishes whose accepted solution beat their start.
   int ipopt_solves = 0;
+  long ipopt_iterations = 0;
+  long ipopt_evaluations = 0;
+  /// Stage that produced the returned grasp, and (when it is kIpopt) the J_normalized of the
+  /// grasp that polish started from.
+  std::optional<GraspOrigin> origin;
+  double ipopt_start_J_normalized = 0;
   bool time_limit_hit = false;
   bool evaluation_limit_hit = false;
   std::string BriefReport() const;
 };
 
+/// One polish of the ipopt stage.
+struct IpoptPolish {
+  double start_J_normalized = 0;  ///< Of the accepted grasp it started from.
+  /// Of its last accepted solution (= start when none was accepted).
+  double result_J_normalized = 0;
+  bool improved = false;  ///< An accepted solution beat the start (it became a candidate).
+  int solves = 0;
+  int iterations = 0;
+  long evaluations = 0;  ///< Quality evaluations (NLP function evaluations).
+  double ms = 0;         ///< Wall time, acceptance checks included.
+  double cpu_ms = 0;     ///< CPU time of the planning thread.
+  std::string note;      ///< What happened (Ipopt statuses, rejections), in a few words.
+};
+
 /// Result of PlanOptimize: the PlanResult every planner returns, with the optimiser's details.
 struct OptimizerResult {
-  PlanResult plan;                 ///< Status, best grasp, contract §7 stats.
-  std::vector<SeedOutcome> seeds;  ///< Every seed screened, in screening order.
+  PlanResult plan;  ///< Status, best grasp, contract §7 stats.
   OptimizerSummary summary;
+  std::vector<IpoptPolish> polishes;                    ///< Every polish, in order.
   std::vector<opt::NloptBackendDetails> nlopt_details;  ///< Every NLopt run, in order.
   std::vector<opt::IpoptBackendDetails> ipopt_details;  ///< Every Ipopt solve, in order.
   [[nodiscard]] bool is_success() const { return plan.status == PlanStatus::kSuccess; }
@@ -134,10 +162,10 @@ inline const auto& OptimizerResult::get_backend_details<opt::NloptBackend>() con
 ///
 /// Thread-safe: no shared mutable state (Ipopt solves are serialised by opt::IpoptBackend because
 /// MUMPS is not re-entrant; answers do not depend on the interleaving). Deterministic per seed
-/// when the time limit does not bind.
+/// when no time limit is given. The Ipopt stage needs the point-with-friction contact model; with
+/// another model it is skipped (summary.ipopt_polishes = 0).
 /// @throws std::invalid_argument naming the field when the request (PlanRequest::IsValid) is
-///   invalid, or "optimizer: <field>: ..." for bad options, more than 64 cone edges, or the Ipopt
-///   stage with a contact model other than point with friction.
+///   invalid, or "optimizer: <field>: ..." for bad options or more than 64 cone edges.
 OptimizerResult PlanOptimize(const PlanRequest& request, const OptimizerOptions& options = {});
 
 }  // namespace trigrasp::planning

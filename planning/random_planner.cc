@@ -1,7 +1,6 @@
 #include "planning/random_planner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,17 +10,12 @@
 
 #include "kinematics/hand_data.h"
 #include "planning/grasp_set.h"
+#include "planning/internal/query_budget.h"
 #include "planning/realize.h"
 #include "quality/ray_shooting.h"
 
 namespace trigrasp::planning {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ElapsedMs(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
   char buf[256];
@@ -49,13 +43,12 @@ bool RandomPlannerOptions::IsValid(std::string* error) const {
 }
 
 PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& options) {
-  const Clock::time_point start = Clock::now();
+  internal::QueryBudget budget(request.budget);
   std::string error;
   if (!request.IsValid(&error)) throw std::invalid_argument(error);
   if (!options.IsValid(&error)) throw std::invalid_argument("random planner: " + error);
   const meshes::ObjectModel& object = *request.object;
   const kinematics::HandModel& hand = *request.hand;
-  const Budget& budget = request.budget;
 
   // Step 1 happened outside (the virtual primitive); the taxonomy gives the types (Table 2).
   const std::vector<taxonomy::GraspType> types = request.GraspTypesToTry();
@@ -85,7 +78,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   if (std::string why; TooSmallForAcceptance(object, request.acceptance, &why)) {
     result.status = PlanStatus::kUnreachable;
     result.message = why;
-    result.stats.time_ms = ElapsedMs(start);
+    result.stats.time_ms = budget.ElapsedMs();
     return result;
   }
   bool time_out = false;
@@ -99,12 +92,13 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   const long max_rounds = static_cast<long>(options.max_rounds) * request.num_grasps;
   double best_accepted_jn = -std::numeric_limits<double>::infinity();
 
+  // The same stopping rule and evaluation count as the optimiser (internal::QueryBudget).
   auto budget_left = [&]() {
-    if (budget.time_limit_ms > 0 && ElapsedMs(start) >= budget.time_limit_ms) {
+    if (!budget.TimeLeft()) {
       time_out = true;
       return false;
     }
-    return budget.max_evaluations == 0 || result.stats.quality_evaluations < budget.max_evaluations;
+    return budget.EvaluationsLeft();
   };
 
   taxonomy::PreformContacts contacts;
@@ -142,7 +136,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
           for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
           const quality::RayShootingResult rs =
               quality::RayShoot(qc.data(), contacts.count, request.quality, frame, &workspace);
-          ++result.stats.quality_evaluations;
+          budget.Count();
+          result.stats.quality_evaluations = budget.evaluations();
           if (!rs.force_closure) {
             score = rs.J_normalized - 2.0;
             last_rejection = "contacts not force closure";
@@ -162,8 +157,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
             if (report.accepted) {
               score = rs.J_normalized;
               if (request.on_progress && (set.size() == 0 || rs.J_normalized > best_accepted_jn)) {
-                request.on_progress(
-                    PlanProgress{ElapsedMs(start), result.stats.quality_evaluations, rs.J});
+                request.on_progress(PlanProgress{budget.ElapsedMs(), budget.evaluations(), rs.J});
               }
               best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
               set.Offer(std::move(g));
@@ -203,7 +197,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   } else if (time_out) {
     result.status = PlanStatus::kTimeLimit;
     result.message =
-        Format("time limit of %.0f ms reached before a grasp was accepted", budget.time_limit_ms);
+        Format("time limit of %.0f ms reached before a grasp was accepted", budget.time_limit_ms());
   } else if (any_force_closure) {
     result.status = PlanStatus::kUnreachable;
     result.message =
@@ -215,7 +209,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
                          ? "no force-closure contact set was found"
                          : "no preform gave contacts on the object (last: " + last_rejection + ")";
   }
-  result.stats.time_ms = ElapsedMs(start);
+  result.stats.time_ms = budget.ElapsedMs();
   return result;
 }
 

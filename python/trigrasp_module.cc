@@ -195,13 +195,14 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
                                     double friction, int cone_edges, double time_limit_ms,
                                     long max_evaluations, std::uint64_t seed, bool table,
                                     int trials, int rounds, double perturbation, double j_threshold,
-                                    const py::object& num_grasps) {
+                                    const py::object& num_grasps, const std::string& stages) {
   planning::PlannerOptions options;
   options.planner = planning::PlannerKindFromName(planner);
   options.random.trials_per_type = trials;
   options.random.max_rounds = rounds;
   options.random.perturbation = perturbation;
   options.random.j_threshold = j_threshold;
+  options.optimize.stages = planning::ParseStages(stages);
   const std::vector<taxonomy::GraspType> types = GraspTypesFrom(grasp_type);
   meshes::ObjectModel object = ObjectFrom(object_arg);
   std::string hand_name;
@@ -469,21 +470,24 @@ PYBIND11_MODULE(trigrasp, m) {
       [](const py::object& object, const py::object& hand, const std::string& planner,
          const py::object& grasp_type, double friction, int cone_edges, double time_limit_ms,
          long max_evaluations, std::uint64_t seed, bool table, int trials, int rounds,
-         double perturbation, double j_threshold, const py::object& num_grasps) {
-        return std::const_pointer_cast<Plan>(RunPlan(
-            object, hand, planner, grasp_type, friction, cone_edges, time_limit_ms, max_evaluations,
-            seed, table, trials, rounds, perturbation, j_threshold, num_grasps));
+         double perturbation, double j_threshold, const py::object& num_grasps,
+         const std::string& stages) {
+        return std::const_pointer_cast<Plan>(RunPlan(object, hand, planner, grasp_type, friction,
+                                                     cone_edges, time_limit_ms, max_evaluations,
+                                                     seed, table, trials, rounds, perturbation,
+                                                     j_threshold, num_grasps, stages));
       },
       py::arg("object"), py::arg("hand") = "barrett8", py::arg("planner") = "optimize",
       py::arg("grasp_type") = py::none(), py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
       py::arg("time_limit_ms") = 0.0, py::arg("max_evaluations") = 0, py::arg("seed") = 1,
       py::arg("table") = false, py::arg("trials") = 20, py::arg("rounds") = 10,
       py::arg("perturbation") = 0.05, py::arg("j_threshold") = 0.1,
-      py::arg("num_grasps") = py::none(),
+      py::arg("num_grasps") = py::none(), py::arg("stages") = "nlopt,ipopt",
       "The best grasp of an object (`trigrasp plan`, same options and JSON). object: an Object\n"
       "or a source string; hand: a Hand or a name/path; grasp_type: None (all the taxonomy\n"
       "allows), a name, a comma list or a list of names. trials/rounds/perturbation/j_threshold\n"
-      "configure planner='random'. 0 for time_limit_ms / max_evaluations = the planner's\n"
+      "configure planner='random'; stages (\"nlopt,ipopt\", \"nlopt\", \"ipopt\" or \"none\")\n"
+      "the optimiser's local improvers. 0 for time_limit_ms / max_evaluations = the planner's\n"
       "default / no limit. num_grasps=K: the K best diverse grasps (Plan.grasps, best first;\n"
       "`trigrasp plan --num-grasps K`).");
 

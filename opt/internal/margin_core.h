@@ -3,9 +3,11 @@
 // TNLP and by EvaluateMarginNlp (tests, diagnostics). Caches the last x.
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "opt/margin_nlp.h"
+#include "quality/ray_shooting.h"
 
 namespace trigrasp::opt::internal {
 
@@ -14,21 +16,29 @@ class MarginCore {
   MarginCore(MarginProblem* problem, const MarginSettings& settings);
 
   int num_params() const { return nz_; }
-  int num_wrenches() const { return nw_; }
+  /// Multiplier variables λ / μ (0 for the envelope form).
+  int num_wrenches() const { return envelope_ ? 0 : nw_; }
   bool gauge() const { return gauge_; }
-  /// z, then λ (or μ), then t for the ray-parameter formulation.
-  int num_variables() const { return nz_ + nw_ + (gauge_ ? 0 : 1); }
-  /// 6 ray rows, the Σλ = 1 row (ray-parameter formulation), then the problem's rows.
-  int num_constraints() const { return 6 + (gauge_ ? 0 : 1) + ng_; }
-  int first_problem_row() const { return 6 + (gauge_ ? 0 : 1); }
+  bool envelope() const { return envelope_; }
+  /// z, then λ (or μ), then t for the ray-parameter formulation; z alone for the envelope form.
+  int num_variables() const { return envelope_ ? nz_ : nz_ + nw_ + (gauge_ ? 0 : 1); }
+  /// 6 ray rows and the Σλ = 1 row (ray-parameter formulation), then the problem's rows.
+  int num_constraints() const { return first_problem_row() + ng_; }
+  int first_problem_row() const { return envelope_ ? 0 : 6 + (gauge_ ? 0 : 1); }
   /// Nonzeros of the constraint Jacobian in the order of JacobianStructure/JacobianValues.
-  int jacobian_nonzeros() const { return 6 * num_variables() + (gauge_ ? 0 : nw_) + ng_ * nz_; }
+  int jacobian_nonzeros() const {
+    return envelope_ ? ng_ * nz_ : 6 * num_variables() + (gauge_ ? 0 : nw_) + ng_ * nz_;
+  }
   /// Nonzeros of the lower-triangular Lagrangian Hessian (z diagonal, λ–z, and t–z, t–t).
-  int hessian_nonzeros() const { return nz_ + nw_ * nz_ + (gauge_ ? nw_ : nz_ + 1); }
+  int hessian_nonzeros() const {
+    return envelope_ ? nz_ : nz_ + nw_ * nz_ + (gauge_ ? nw_ : nz_ + 1);
+  }
 
   /// Evaluates the problem at x (num_variables) unless x equals the cached point.
   /// Returns false when the problem cannot be evaluated there.
   bool Update(const double* x);
+  /// The envelope form's LP at the cached contacts.
+  bool UpdateEnvelope();
 
   void Constraints(double* g) const;
   void JacobianStructure(int* rows, int* cols) const;
@@ -66,6 +76,12 @@ class MarginCore {
   Eigen::VectorXd coef_;  // c_k of the ray rows Σ c_k w_k = 0
   Eigen::VectorXd g_;
   Eigen::MatrixXd dg_dz_;
+  // Envelope form: the LP at z, J_normalized and its gradient w.r.t. z.
+  bool envelope_ = false;
+  std::unique_ptr<quality::RayShootingWorkspace> workspace_;
+  std::vector<quality::Contact> qcontacts_;
+  quality::RayShootingResult shot_;
+  Eigen::VectorXd dJn_dz_;
 };
 
 }  // namespace trigrasp::opt::internal

@@ -1,5 +1,5 @@
 // Tests of the ray-shooting margin NLP and its Ipopt backend on an analytic problem: three
-// contacts on a sphere, parametrised by their spherical angles.
+// contacts on a sphere, parametrised by their spherical angles, in each of the three forms.
 
 #include "opt/margin_nlp.h"
 
@@ -109,14 +109,15 @@ TEST_P(MarginFormulationTest, JacobianMatchesCentralDifferences) {
   MarginSettings settings = SphereSettings();
   settings.formulation = GetParam();
   const bool gauge = GetParam() == MarginFormulation::kGauge;
-  const int nz = 6, nw = 24, n = nz + nw + (gauge ? 0 : 1);
+  const bool envelope = GetParam() == MarginFormulation::kEnvelope;
+  const int nz = 6, nw = envelope ? 0 : 24, n = nz + nw + (gauge || envelope ? 0 : 1);
   Eigen::VectorXd x(n);
   x.head(nz) << 0.9, 0.1, 1.7, 2.0, 1.2, 4.1;
   for (int k = 0; k < nw; ++k) x[nz + k] = 0.5 * (1.0 + std::sin(1.3 * k)) / nw;
-  if (!gauge) x[n - 1] = 0.7;
+  if (!gauge && !envelope) x[n - 1] = 0.7;
   MarginEvaluation at, plus, minus;
   ASSERT_TRUE(EvaluateMarginNlp(&problem, settings, x, &at));
-  ASSERT_EQ(at.constraints.size(), gauge ? 7 : 8);
+  ASSERT_EQ(at.constraints.size(), envelope ? 1 : gauge ? 7 : 8);
   ASSERT_EQ(at.jacobian.cols(), n);
   const double h = 1e-6;
   for (int j = 0; j < n; ++j) {
@@ -129,6 +130,10 @@ TEST_P(MarginFormulationTest, JacobianMatchesCentralDifferences) {
     // Entries are O(1..30) (torques carry 1/ρ = 25); central differences are accurate to
     // ~1e-9 here, so 1e-6 absolute separates a wrong derivative from rounding.
     EXPECT_LT((fd - at.jacobian.col(j)).cwiseAbs().maxCoeff(), 1e-6) << "column " << j;
+    // The objective: linear in (λ, t) or Σμ; the envelope form's −J_normalized is smooth while
+    // the LP keeps its exit facet (it does within h here). |∂| = O(10), accuracy ~1e-9.
+    const double fd_f = (plus.objective - minus.objective) / (2 * h);
+    EXPECT_NEAR(fd_f, at.objective_gradient[j], 1e-6 * (1 + std::abs(fd_f))) << "column " << j;
   }
 }
 
@@ -143,14 +148,22 @@ TEST_P(MarginFormulationTest, IpoptRaisesMarginFromAPoorStart) {
   z0 << 1.2, 0.0, 1.4, 0.6, 1.6, 1.2;
   const MarginSolution sol = IpoptBackend::Solve(&problem, settings, z0);
   ASSERT_TRUE(sol.solved) << sol.details.status_name << " " << sol.details.message;
-  EXPECT_TRUE(sol.details.application_status == 0 || sol.details.application_status == 1)
-      << sol.details.status_name;
+  // The envelope form reaches force closure but need not converge: J_normalized is flat (→ 1)
+  // where P nears O and kinks where the LP's exit facet changes.
+  if (GetParam() != MarginFormulation::kEnvelope) {
+    EXPECT_TRUE(sol.details.application_status == 0 || sol.details.application_status == 1)
+        << sol.details.status_name;
+  }
   EXPECT_GT(sol.details.iterations, 0);
   // Three frictional contacts on a sphere can reach force closure (t > 1).
   EXPECT_GT(sol.t, 1.0);
   // Side constraint θ_0 ≥ 0.2 holds to the constraint tolerance.
   EXPECT_GE(sol.z[0], 0.2 - 1e-6);
-  // λ on the simplex (ray parameter), or μ ≥ 0 with Σμ = 1/t (gauge).
+  // λ on the simplex (ray parameter), or μ ≥ 0 with Σμ = 1/t (gauge); no multipliers (envelope).
+  if (GetParam() == MarginFormulation::kEnvelope) {
+    EXPECT_EQ(sol.lambda.size(), 0);
+    return;
+  }
   if (GetParam() == MarginFormulation::kRayParameter) {
     EXPECT_NEAR(sol.lambda.sum(), 1.0, 1e-6);
   } else {
@@ -160,9 +173,10 @@ TEST_P(MarginFormulationTest, IpoptRaisesMarginFromAPoorStart) {
   EXPECT_GE(sol.lambda.minCoeff(), -1e-8);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothForms, MarginFormulationTest,
+INSTANTIATE_TEST_SUITE_P(EveryForm, MarginFormulationTest,
                          ::testing::Values(MarginFormulation::kRayParameter,
-                                           MarginFormulation::kGauge));
+                                           MarginFormulation::kGauge,
+                                           MarginFormulation::kEnvelope));
 
 TEST(MarginNlpTest, WrongStartSizeThrows) {
   SphereProblem problem(3, 0.05, Eigen::Vector3d::Zero());

@@ -28,9 +28,7 @@ PlanRequest Request(const meshes::ObjectModel& object, const kinematics::HandMod
 
 OptimizerOptions Options() {
   OptimizerOptions o;
-  o.nlopt_seeds = 2;
-  o.nlopt_evaluations_per_seed = 20;
-  o.hand_stage_seeds = 1;
+  o.nlopt_evaluations = 20;
   o.ipopt_max_iterations = 10;
   return o;
 }
@@ -42,11 +40,13 @@ void ExpectSame(const OptimizerResult& a, const OptimizerResult& b) {
   EXPECT_EQ(a.summary.quality_evaluations, b.summary.quality_evaluations);
   EXPECT_EQ(a.summary.ipopt_iterations, b.summary.ipopt_iterations);
   EXPECT_EQ(a.summary.nlopt_evaluations, b.summary.nlopt_evaluations);
-  ASSERT_EQ(a.seeds.size(), b.seeds.size());
-  for (size_t i = 0; i < a.seeds.size(); ++i) {
-    EXPECT_EQ(a.seeds[i].screened_J_normalized, b.seeds[i].screened_J_normalized);
-    EXPECT_EQ(a.seeds[i].nlopt_J_normalized, b.seeds[i].nlopt_J_normalized);
-    EXPECT_EQ(a.seeds[i].final_J, b.seeds[i].final_J);
+  EXPECT_EQ(a.summary.samples, b.summary.samples);
+  EXPECT_EQ(a.summary.realizations, b.summary.realizations);
+  ASSERT_EQ(a.polishes.size(), b.polishes.size());
+  for (size_t i = 0; i < a.polishes.size(); ++i) {
+    EXPECT_EQ(a.polishes[i].start_J_normalized, b.polishes[i].start_J_normalized);
+    EXPECT_EQ(a.polishes[i].result_J_normalized, b.polishes[i].result_J_normalized);
+    EXPECT_EQ(a.polishes[i].iterations, b.polishes[i].iterations);
   }
   ASSERT_EQ(a.plan.grasp.has_value(), b.plan.grasp.has_value());
   if (!a.plan.grasp) return;
@@ -71,7 +71,7 @@ TEST(OptimizerConcurrency, TwoThreadsSharingModelsGiveTheSingleThreadedAnswers) 
   ExpectSame(ref2, got2);
   // The runs did work (a search that evaluates nothing would trivially agree).
   EXPECT_GT(ref1.summary.quality_evaluations, 0);
-  EXPECT_GT(ref1.summary.seeds_total, 0);
+  EXPECT_GT(ref1.summary.chains, 0);
 }
 
 }  // namespace

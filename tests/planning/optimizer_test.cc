@@ -110,7 +110,7 @@ TEST_P(PrimitiveOptimizerTest, ReturnsAnAcceptedGrasp) {
   ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
   ASSERT_TRUE(r.plan.grasp.has_value());
   ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
-  EXPECT_EQ(r.plan.stats.seeds_tried, static_cast<int>(r.seeds.size()));
+  EXPECT_EQ(r.plan.stats.seeds_tried, r.summary.chains);
   EXPECT_GT(r.plan.stats.quality_evaluations, 0);
   EXPECT_FALSE(r.get_backend_details<opt::NloptBackend>().empty());
 }
@@ -205,10 +205,7 @@ TEST(OptimizerTest, TimeLimitIsHonouredWithinTenPercent) {
     const meshes::ObjectModel& object = limit_ms < 500 ? cylinder : scan;
     PlanRequest request = MakePlanRequest(object, Barrett8());
     request.budget.time_limit_ms = limit_ms;
-    OptimizerOptions o;
-    o.screening_samples = 50;  // more work than fits: the limit must bind
-    o.nlopt_seeds = 40;
-    o.nlopt_evaluations_per_seed = 200;
+    OptimizerOptions o;  // with a limit the search runs until it binds
     const auto t0 = std::chrono::steady_clock::now();
     const OptimizerResult r = PlanOptimize(request, o);
     const double wall_ms =
@@ -222,8 +219,8 @@ TEST(OptimizerTest, TimeLimitIsHonouredWithinTenPercent) {
 }
 
 TEST(OptimizerTest, EvaluationLimitIsHonoured) {
-  // Every quality evaluation counts (θ stage and hand stage alike); with a time limit the
-  // anytime continuation spends the rest, so the count ends exactly at the limit.
+  // Every quality evaluation counts (samples, NLopt points and NLP evaluations alike); the
+  // search goes on until the count ends exactly at the limit.
   const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
   for (const long limit : {25L, 60L, 150L}) {
     PlanRequest request = MakePlanRequest(object, Barrett8());
@@ -233,7 +230,7 @@ TEST(OptimizerTest, EvaluationLimitIsHonoured) {
     EXPECT_EQ(r.plan.stats.quality_evaluations, limit) << r.summary.BriefReport();
     EXPECT_TRUE(r.summary.evaluation_limit_hit);
     EXPECT_FALSE(r.summary.time_limit_hit);
-    // The θ stage keeps half of the budget for the hand stage, where grasps are accepted.
+    // 60 evaluations are enough for the sampler to find an accepted grasp of the sphere.
     if (limit >= 60) {
       EXPECT_TRUE(r.is_success()) << limit << ": " << r.plan.message;
     }
@@ -283,7 +280,11 @@ TEST(OptimizerTest, ProgressTraceIsMonotoneAndEndsAtTheReturnedGrasp) {
   }
   EXPECT_LE(trace.back().time_ms, r.plan.stats.time_ms);
   EXPECT_LE(trace.back().evaluations, r.plan.stats.quality_evaluations);
-  EXPECT_NEAR(trace.back().J, r.plan.grasp->quality.J, 1e-9 * std::max(1.0, trace.back().J));
+  if (std::isinf(trace.back().J)) {
+    EXPECT_EQ(trace.back().J, r.plan.grasp->quality.J);  // P = O: both LPs report J = +∞
+  } else {
+    EXPECT_NEAR(trace.back().J, r.plan.grasp->quality.J, 1e-9 * std::max(1.0, trace.back().J));
+  }
 }
 
 // With a time limit the planner keeps searching until the limit (anytime continuation): J is at
@@ -304,32 +305,50 @@ TEST(OptimizerTest, TimeLimitBuysAtLeastTheUnlimitedAnswer) {
   EXPECT_LE(limited.plan.stats.time_ms, 1.10 * request.budget.time_limit_ms);
 }
 
-// The optional Ipopt stages (off by default) run end to end inside the optimiser: with the
-// hand-aware search off, seeds whose θ* is rejected go to Ipopt feasibility restoration and the
-// margin NLP; every solve reports a real Ipopt status and iteration count, the per-iteration
-// wall-clock cap keeps them bounded, and whatever is returned passes the independent check.
-TEST(OptimizerTest, OptionalIpoptStagesRunEndToEnd) {
-  const meshes::ObjectModel object = meshes::LoadObject("cone:0.045,0.02,0.14");
-  const PlanRequest request = MakePlanRequest(object, Barrett8());
-  OptimizerOptions o;
-  o.hand_search_evaluations = 0;
-  o.run_ipopt_stage = true;
-  o.run_ipopt_margin = true;
-  const OptimizerResult r = PlanOptimize(request, o);
-  const auto& solves = r.get_backend_details<opt::IpoptBackend>();
-  ASSERT_FALSE(solves.empty()) << r.summary.BriefReport();
-  EXPECT_EQ(static_cast<int>(solves.size()), r.summary.ipopt_solves);
-  long iterations = 0;
-  for (const opt::IpoptBackendDetails& d : solves) {
-    EXPECT_NE(d.application_status, -199) << d.status_name;  // Ipopt set it
-    EXPECT_TRUE(d.message.empty()) << d.message;             // nothing threw
-    EXPECT_GE(d.iterations, 0);
-    EXPECT_LE(d.iterations, o.ipopt_max_iterations);
-    iterations += d.iterations;
+// The Ipopt stage alone after the sampler runs end to end: every solve reports a real Ipopt status
+// and an iteration count within the cap, the counters agree with the per-solve records, and
+// whatever is returned passes the independent check.
+TEST(OptimizerTest, IpoptStageRunsEndToEnd) {
+  for (const char* spec : {"cone:0.045,0.02,0.14", "cylinder:0.035,0.14"}) {
+    const meshes::ObjectModel object = meshes::LoadObject(spec);
+    const PlanRequest request = MakePlanRequest(object, Barrett8());
+    OptimizerOptions o;
+    o.stages = ParseStages("ipopt");
+    const OptimizerResult r = PlanOptimize(request, o);
+    ASSERT_TRUE(r.is_success()) << spec << ": " << r.plan.message;
+    EXPECT_TRUE(r.get_backend_details<opt::NloptBackend>().empty());
+    const auto& solves = r.get_backend_details<opt::IpoptBackend>();
+    ASSERT_FALSE(solves.empty()) << r.summary.BriefReport();
+    EXPECT_EQ(static_cast<int>(solves.size()), r.summary.ipopt_solves);
+    EXPECT_EQ(static_cast<int>(r.polishes.size()), r.summary.ipopt_polishes);
+    long iterations = 0;
+    for (const opt::IpoptBackendDetails& d : solves) {
+      EXPECT_NE(d.application_status, -199) << d.status_name;  // Ipopt set it
+      EXPECT_TRUE(d.message.empty()) << d.message;             // nothing threw
+      EXPECT_GE(d.iterations, 0);
+      EXPECT_LE(d.iterations, o.ipopt_max_iterations);
+      iterations += d.iterations;
+    }
+    EXPECT_EQ(iterations, r.summary.ipopt_iterations);
+    ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
   }
-  EXPECT_EQ(iterations, r.summary.ipopt_iterations);
-  ASSERT_TRUE(r.is_success()) << r.plan.message;  // the cone's spherical seed is accepted
-  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
+}
+
+TEST(OptimizerTest, StagesParseAndName) {
+  EXPECT_EQ(StagesName(ParseStages("nlopt,ipopt")), "nlopt,ipopt");
+  EXPECT_EQ(StagesName(ParseStages("ipopt,nlopt")), "nlopt,ipopt");
+  EXPECT_EQ(StagesName(ParseStages("ipopt")), "ipopt");
+  EXPECT_EQ(StagesName(ParseStages("nlopt")), "nlopt");
+  EXPECT_EQ(StagesName(ParseStages("none")), "none");
+  EXPECT_EQ(StagesName(OptimizerStages{}), "nlopt,ipopt");  // the default
+  for (const char* bad : {"", "bobyqa", "nlopt,", "none,ipopt"}) {
+    try {
+      ParseStages(bad);
+      ADD_FAILURE() << "no throw for '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("stages: unknown stage '", 0), 0u) << e.what();
+    }
+  }
 }
 
 TEST(OptimizerTest, InvalidOptionsNameTheField) {
@@ -351,13 +370,25 @@ TEST(OptimizerTest, InvalidOptionsNameTheField) {
   request.quality.cone_edges = 65;  // the optimiser's own limit
   expect_throw(request, {}, "optimizer: cone_edges");
   OptimizerOptions o;
-  o.nlopt_evaluations_per_seed = 0;
-  expect_throw(good, o, "optimizer: nlopt_evaluations_per_seed");
+  o.nlopt_evaluations = 0;
+  expect_throw(good, o, "optimizer: nlopt_evaluations");
   o = {};
-  o.run_ipopt_stage = true;
-  request = good;
+  o.ipopt_max_iterations = 0;
+  expect_throw(good, o, "optimizer: ipopt_max_iterations");
+  o = {};
+  o.improve_share = 1.5;
+  expect_throw(good, o, "optimizer: improve_share");
+}
+
+// The NLP's margin is the point-with-friction LP: with another contact model the Ipopt stage is
+// skipped and the plan still succeeds on the other stages.
+TEST(OptimizerTest, IpoptStageIsSkippedForOtherContactModels) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.035,0.14");
+  PlanRequest request = MakePlanRequest(object, Barrett8());
   request.quality.model = quality::ContactModel::kSoftFinger;
-  expect_throw(request, o, "optimizer: run_ipopt_stage");
+  const OptimizerResult r = PlanOptimize(request);
+  ASSERT_TRUE(r.is_success()) << r.plan.message;
+  EXPECT_EQ(r.summary.ipopt_polishes, 0);
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ TEST(PlannerTest, PlanIsTheChosenPlanner) {
   const PlanResult random = Plan(request, options);
   ExpectSamePlan(random, PlanRandom(request, options.random));
   options.planner = PlannerKind::kOptimize;
-  options.optimize.nlopt_seeds = 2;
+  options.optimize.nlopt_evaluations = 10;
   const PlanResult optimized = Plan(request, options);
   ExpectSamePlan(optimized, PlanOptimize(request, options.optimize).plan);
   // Both did real work and found a grasp of the cylinder within the budget.

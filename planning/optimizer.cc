@@ -118,6 +118,7 @@ class OptimizerRun {
   long consecutive_misses_ = 0;
   double explore_work_ = 0, climb_work_ = 0, ipopt_work_ = 0;
   bool any_force_closure_ = false;
+  bool too_small_ = false;
   std::string last_reason_ = "no sample was evaluated";
 };
 
@@ -140,6 +141,7 @@ OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& o
 void OptimizerRun::Execute() {
   if (std::string why; TooSmallForAcceptance(object_, request_.acceptance, &why)) {
     last_reason_ = why;
+    too_small_ = true;
     Finish();
     return;
   }
@@ -420,6 +422,13 @@ void OptimizerRun::Finish() {
     msg << taxonomy::GraspTypeName(plan.grasp->type) << " grasp, J = " << plan.grasp->quality.J
         << " (" << GraspOriginName(*s.origin) << ")";
     plan.message = msg.str();
+  } else if (too_small_) {
+    plan.status = PlanStatus::kUnreachable;
+    plan.message = last_reason_;
+  } else if (budget_.time_hit() && s.realizations > 0) {
+    // The search went on until the limit and every grasp it realised was rejected.
+    plan.status = PlanStatus::kUnreachable;
+    plan.message = "no grasp passed acceptance within the time limit: " + last_reason_;
   } else if (budget_.time_hit()) {
     plan.status = PlanStatus::kTimeLimit;
     plan.message = "time limit reached before any grasp was accepted";

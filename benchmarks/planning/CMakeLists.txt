@@ -10,6 +10,9 @@ target_compile_definitions(trigrasp_bench_common PRIVATE
   TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
 trigrasp_benchmark(optimizer_benchmark SOURCES optimizer_benchmark.cc
   DEPS trigrasp::planning trigrasp_bench_common CLI11::CLI11)
+# Optimiser (per --stages variant) vs random at equal wall-time and evaluation budgets.
+trigrasp_benchmark(budget_benchmark SOURCES budget_benchmark.cc
+  DEPS trigrasp::planning trigrasp_bench_common CLI11::CLI11)
 if(TRIGRASP_WITH_MUJOCO)
   add_executable(planner_benchmark planner_benchmark.cc)
   target_include_directories(planner_benchmark PRIVATE ${TRIGRASP_SOURCE_ROOT})

@@ -112,7 +112,8 @@ class OptimizerRun {
   std::unique_ptr<kinematics::SelfCollisionChecker> self_;
   std::unique_ptr<internal::NlpPolisher> polisher_;
   std::vector<Candidate> pool_;  // best first
-  // K > 1: every accepted grasp of every stage also goes to the grasp set.
+  // K > 1: every accepted grasp of every stage also goes to the grasp set (the search is the
+  // one of K = 1).
   std::optional<GraspCollector> set_;
   long explore_evaluations_ = 0;
   long consecutive_misses_ = 0;
@@ -181,12 +182,9 @@ void OptimizerRun::Execute() {
 }
 
 bool OptimizerRun::ExploreDone() {
-  // K grasps: K times the exploration, and a full set before the first criterion ends it.
-  const long k = request_.num_grasps;
-  if (explore_evaluations_ >= k * options_.unlimited_max_evaluations) return true;
+  if (explore_evaluations_ >= options_.unlimited_max_evaluations) return true;
   if (consecutive_misses_ >= kMaxConsecutiveMisses) return true;
-  const bool have = !pool_.empty() && (!set_ || set_->full());
-  return have && explore_evaluations_ >= k * options_.unlimited_evaluations;
+  return !pool_.empty() && explore_evaluations_ >= options_.unlimited_evaluations;
 }
 
 double OptimizerRun::Bound() const {
@@ -393,14 +391,27 @@ void OptimizerRun::Finish() {
     break;
   }
   if (set_ && plan.grasp) {
-    // The set holds the best grasp too (every accepted grasp was offered); it ranks by J alone.
     plan.grasps = FinalizeGrasps(set_->Take(), object_, hand_, request_.quality,
                                  request_.acceptance, &data_, &last_reason_);
-    if (plan.grasps.empty()) {
-      plan.grasp.reset();
-    } else {
-      plan.grasp = plan.grasps.front();
+    // Best first as with K = 1: J, ties (kTieTolerance) broken by ε. The collector ranks by
+    // J_normalized alone, so the grasp K = 1 returns leads the set, replacing any near it.
+    const PlannedGrasp& best = *plan.grasp;
+    plan.grasps.erase(
+        std::remove_if(plan.grasps.begin(), plan.grasps.end(),
+                       [&](const PlannedGrasp& g) {
+                         return NearGrasps(g, best, request_.diversity) ||
+                                (g.X_OH.matrix() == best.X_OH.matrix() && g.q == best.q);
+                       }),
+        plan.grasps.end());
+    plan.grasps.insert(plan.grasps.begin(), best);
+    if (static_cast<int>(plan.grasps.size()) > request_.num_grasps) {
+      plan.grasps.resize(request_.num_grasps);
     }
+    std::stable_sort(plan.grasps.begin() + 1, plan.grasps.end(),
+                     [](const PlannedGrasp& a, const PlannedGrasp& b) {
+                       const int cmp = CompareJ(a.quality.J, b.quality.J);
+                       return cmp != 0 ? cmp > 0 : a.quality.epsilon > b.quality.epsilon;
+                     });
   }
   if (sampler_) {
     s.samples = sampler_->samples();

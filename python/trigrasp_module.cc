@@ -472,10 +472,9 @@ PYBIND11_MODULE(trigrasp, m) {
          long max_evaluations, std::uint64_t seed, bool table, int trials, int rounds,
          double perturbation, double j_threshold, const py::object& num_grasps,
          const std::string& stages) {
-        return std::const_pointer_cast<Plan>(RunPlan(object, hand, planner, grasp_type, friction,
-                                                     cone_edges, time_limit_ms, max_evaluations,
-                                                     seed, table, trials, rounds, perturbation,
-                                                     j_threshold, num_grasps, stages));
+        return std::const_pointer_cast<Plan>(RunPlan(
+            object, hand, planner, grasp_type, friction, cone_edges, time_limit_ms, max_evaluations,
+            seed, table, trials, rounds, perturbation, j_threshold, num_grasps, stages));
       },
       py::arg("object"), py::arg("hand") = "barrett8", py::arg("planner") = "optimize",
       py::arg("grasp_type") = py::none(), py::arg("friction") = 0.5, py::arg("cone_edges") = 8,

@@ -4,7 +4,7 @@
 //    point or an NLP iterate); a preform whose rays miss the object gives no contact set and
 //    counts for neither planner;
 //  - new work starts only while the elapsed time is below the limit minus kTimeReserveFraction
-//    of it, the time both keep for the final evaluation of the grasp they return.
+//    of it, the time both keep for the work in progress and the final evaluation of their grasp.
 
 #include <chrono>
 
@@ -13,7 +13,9 @@
 namespace trigrasp::planning::internal {
 
 /// Share of a time limit both planners keep for the final evaluation of their grasp.
-inline constexpr double kTimeReserveFraction = 0.02;
+/// One IK realisation (or NLP iteration) cannot be interrupted and takes ~1-10 ms on a scan
+/// (several times that on a loaded machine), so 10 % keeps a 200 ms limit within 10 %.
+inline constexpr double kTimeReserveFraction = 0.1;
 
 /// Clock and counter of one plan (not thread-safe: one per plan).
 class QueryBudget {

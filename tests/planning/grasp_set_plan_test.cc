@@ -46,7 +46,8 @@ void ExpectValidSet(const PlanRequest& request, const PlanResult& r, int k) {
   for (size_t i = 0; i < r.grasps.size(); ++i) {
     const PlannedGrasp& g = r.grasps[i];
     if (i > 0) {
-      EXPECT_GE(r.grasps[i - 1].quality.J, g.quality.J) << i;
+      // Best first; J within 1e-6 (relative) is a tie, which the optimiser breaks by ε.
+      EXPECT_GE(r.grasps[i - 1].quality.J, g.quality.J * (1 - 1e-6)) << i;
     }
     for (size_t j = 0; j < i; ++j) {
       EXPECT_FALSE(NearGrasps(r.grasps[j], g, request.diversity)) << j << " and " << i;

@@ -108,6 +108,9 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   }
   r.reach_ok = r.max_reach_error_m <= options.max_reach_error_m;
   r.surface_ok = r.max_surface_distance_m <= options.max_surface_distance_m;
+  r.limits_ok = hand.WithinLimits(grasp.q, options.joint_limit_tolerance);
+  const bool stop = options.stop_at_first_failure &&
+                    !(r.force_closure && r.limits_ok && r.reach_ok && r.surface_ok);
 
   std::vector<kinematics::LinkDistance> distances;
   distances.reserve(hand.num_links());
@@ -116,23 +119,25 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   // positive cannot penetrate, so a zero cutoff skips them and the result stays exact; with
   // -max_penetration_m only what can exceed the limit is sampled.
   hoo.cutoff_m = options.exact_penetration ? 0.0 : -options.max_penetration_m;
-  kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);
   double min_distance = std::numeric_limits<double>::infinity();
-  for (const kinematics::LinkDistance& d : distances)
-    min_distance = std::min(min_distance, d.distance);
+  if (!stop) {
+    kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);
+    for (const kinematics::LinkDistance& d : distances) {
+      min_distance = std::min(min_distance, d.distance);
+    }
+  }
   r.max_penetration_m = std::isfinite(min_distance) ? std::max(0.0, -min_distance) : 0.0;
   r.penetration_ok = r.max_penetration_m <= options.max_penetration_m;
 
   r.table_ok = true;
   r.min_table_clearance_m = std::numeric_limits<double>::infinity();
-  if (options.table) {
+  if (options.table && !(stop || (options.stop_at_first_failure && !r.penetration_ok))) {
     kinematics::HandTableDistances(hand, *scratch, grasp.X_OH, options.z_table, &distances);
     for (const kinematics::LinkDistance& d : distances) {
       r.min_table_clearance_m = std::min(r.min_table_clearance_m, d.distance);
     }
     r.table_ok = r.min_table_clearance_m >= -options.max_table_penetration_m;
   }
-  r.limits_ok = hand.WithinLimits(grasp.q, options.joint_limit_tolerance);
 
   r.accepted = r.force_closure && r.reach_ok && r.surface_ok && r.penetration_ok && r.table_ok &&
                r.limits_ok;

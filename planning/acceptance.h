@@ -45,6 +45,11 @@ struct AcceptanceOptions {
   /// beyond the limit stay exact, but a reported max_penetration_m within the limit may be
   /// smaller than the true one. True: the exact value (what planners report).
   bool exact_penetration = true;
+  /// True (for search loops): the checks stop at the first failing one, in the order of
+  /// AcceptanceReport::reason (force closure, limits, reach, surface, penetration, table), so the
+  /// verdict and the reason are the same but the measures of the checks not run stay 0. The
+  /// hand-object distances, the costly part, then run only for grasps that reach their contacts.
+  bool stop_at_first_failure = false;
   /// Checks every field; on failure writes the field name into *error.
   bool IsValid(std::string* error) const;
 };

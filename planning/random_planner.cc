@@ -72,7 +72,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   RealizeOptions realize;
   realize.ik = options.ik;
   AcceptanceOptions search_acceptance = request.acceptance;
-  search_acceptance.exact_penetration = false;  // exact measures of the final grasp only
+  search_acceptance.exact_penetration = false;     // exact measures of the final grasp only
+  search_acceptance.stop_at_first_failure = true;  // a rejected candidate needs only its reason
 
   PlanResult result;
   if (std::string why; TooSmallForAcceptance(object, request.acceptance, &why)) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <string>
 
 #include "kinematics/hand_data.h"
@@ -51,6 +52,44 @@ TEST_F(AcceptanceTest, BoundedPenetrationKeepsTheVerdictAndTheExcess) {
     }
   }
   EXPECT_GT(rejected, 0);  // both sides of the limit were exercised
+  EXPECT_GT(accepted, 0);
+}
+
+// The search loops' early stop (stop_at_first_failure) against the full check, on an accepted
+// grasp moved along each contact normal (into the object and away from it) and turned about the
+// object's axis, with and without a table just below the object: the same verdict and reason every
+// time, and the same measures whenever the grasp is accepted (then every check runs).
+TEST_F(AcceptanceTest, StopAtFirstFailureKeepsTheVerdictAndTheReason) {
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  const PlanResult r = PlanRandom(MakePlanRequest(object, *hand_));
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  kinematics::HandData data(*hand_);
+  int rejected = 0, accepted = 0;
+  for (const bool table : {false, true}) {
+    AcceptanceOptions full;
+    full.table = table;
+    full.z_table = -0.061;  // 1 mm below the cylinder's bottom face
+    AcceptanceOptions early = full;
+    early.stop_at_first_failure = true;
+    for (int k = -8; k <= 8; ++k) {
+      for (size_t c = 0; c < r.grasp->contacts.size(); ++c) {
+        PlannedGrasp g = *r.grasp;
+        g.X_OH.translation() += 0.001 * k * g.contacts[c].nhat_OC;
+        g.X_OH.prerotate(
+            Eigen::AngleAxisd(0.05 * k * static_cast<double>(c), Eigen::Vector3d::UnitX()));
+        const AcceptanceReport a = CheckAcceptance(object, *hand_, g, full, &data);
+        const AcceptanceReport b = CheckAcceptance(object, *hand_, g, early, &data);
+        EXPECT_EQ(a.accepted, b.accepted) << k << " " << c;
+        EXPECT_EQ(a.reason, b.reason) << k << " " << c;
+        if (a.accepted) {
+          EXPECT_EQ(a.max_penetration_m, b.max_penetration_m);
+          EXPECT_EQ(a.min_table_clearance_m, b.min_table_clearance_m);
+        }
+        (a.accepted ? accepted : rejected)++;
+      }
+    }
+  }
+  EXPECT_GT(rejected, 0);
   EXPECT_GT(accepted, 0);
 }
 

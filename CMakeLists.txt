@@ -106,7 +106,7 @@ endfunction()
 # Library folders in dependency order: math; quality, meshes -> kinematics -> taxonomy -> opt ->
 # planning -> dataset; physics (kinematics, meshes) and json (the contract documents of all of
 # them); then the executable and the Python module on top.
-foreach(dir math quality meshes kinematics taxonomy opt planning dataset physics json cli)
+foreach(dir math quality meshes kinematics taxonomy opt planning physics dataset json cli)
   add_subdirectory(${dir})
 endforeach()
 if(TRIGRASP_BUILD_PYTHON)

@@ -3,5 +3,6 @@
 file(GLOB TRIGRASP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
 add_executable(trigrasp main.cc commands.cc common.cc ${TRIGRASP_CLI_COMMANDS})
 target_include_directories(trigrasp PRIVATE ${TRIGRASP_SOURCE_ROOT})
-target_link_libraries(trigrasp PRIVATE trigrasp::json trigrasp::physics trigrasp::planning
+target_link_libraries(trigrasp PRIVATE trigrasp::dataset trigrasp::json trigrasp::physics
+                      trigrasp::planning
                       CLI11::CLI11)

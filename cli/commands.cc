@@ -13,6 +13,7 @@ void RegisterCommands(CLI::App& app, ExitCode* code) {
   (void)code;
   AddViewCommand(app, code);
   AddPlanCommand(app, code);
+  AddBatchCommand(app, code);
 }
 
 }  // namespace trigrasp::cli

@@ -18,5 +18,7 @@ void AddFkCommand(CLI::App& app, ExitCode* code);
 void AddPlanCommand(CLI::App& app, ExitCode* code);
 void AddValidateCommand(CLI::App& app, ExitCode* code);
 void AddViewCommand(CLI::App& app, ExitCode* code);
+/// `batch` and `dataset merge` (batch_command.cc).
+void AddBatchCommand(CLI::App& app, ExitCode* code);
 
 }  // namespace trigrasp::cli

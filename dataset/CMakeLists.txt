@@ -10,15 +10,23 @@ add_custom_target(trigrasp_git_commit
 
 trigrasp_library(dataset
   SOURCES
+    batch.cc
+    batch_index.cc
     grasp_file.cc
     grasp_record.cc
+    manifest.cc
+    merge.cc
     versions.cc
+    internal/atomic_file.cc
+    internal/batch_folder.cc
     internal/hdf5_io.cc
   DEPS
     Eigen3::Eigen
     trigrasp::planning
   PRIVATE_DEPS
+    trigrasp::physics
     HDF5::HDF5
+    nlohmann_json::nlohmann_json
 )
 add_dependencies(trigrasp_dataset trigrasp_git_commit)
 target_include_directories(trigrasp_dataset PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

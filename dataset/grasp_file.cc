@@ -1,17 +1,15 @@
 #include "dataset/grasp_file.h"
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <set>
 #include <stdexcept>
 
+#include "dataset/internal/atomic_file.h"
 #include "dataset/internal/hdf5_io.h"
 
 namespace trigrasp::dataset {
@@ -212,23 +210,6 @@ void WriteContent(const Writer& w, hid_t root, const GraspFile& file) {
   WriteGrasps(w, root, file);
 }
 
-// fsync of a file or folder by path; false with errno set on failure.
-bool SyncPath(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), (directory ? O_DIRECTORY : 0) | O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool ok = ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  errno = err;
-  return ok;
-}
-
-std::string Folder(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  return slash == 0 ? "/" : path.substr(0, slash);
-}
-
 // ---- reading ----
 
 Eigen::Vector3d Row3(const std::vector<double>& v, size_t i) {
@@ -346,8 +327,9 @@ bool GraspFile::operator==(const GraspFile& o) const {
 
 std::string ValidateGraspFile(const GraspFile& file) {
   if (!file.object_center.allFinite()) return "object.center: not finite";
-  if (!std::isfinite(file.object_scale) || file.object_scale <= 0)
-    return "object.scale: must be > 0";
+  if (!std::isfinite(file.object_scale) || file.object_scale < 0) {
+    return "object.scale: must be >= 0 (0 = none given)";
+  }
   if (!std::isfinite(file.object_torque_scale) || file.object_torque_scale <= 0) {
     return "object.torque_scale: must be > 0";
   }
@@ -375,16 +357,16 @@ void WriteGraspFile(const std::string& path, const GraspFile& file) {
   if (const std::string error = ValidateGraspFile(file); !error.empty()) {
     throw std::invalid_argument("grasp file '" + path + "': " + error);
   }
-  // A fresh temporary beside the target, so the rename is atomic (same filesystem). The name
-  // holds the pid and a per-process counter; H5F_ACC_EXCL skips leftovers of killed runs.
-  static std::atomic<unsigned long> counter{0};
+  // A fresh temporary beside the target, so the rename is atomic (same filesystem);
+  // H5F_ACC_EXCL skips leftovers of killed runs that had the same pid.
   std::string tmp;
   {
     Silence silence;
     Handle h;
-    for (int attempt = 0; attempt < 100 && h.get() < 0; ++attempt) {
-      tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      tmp = internal::TemporaryName(path);
       h = Handle(H5Fcreate(tmp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+      if (h.get() >= 0 || ::access(tmp.c_str(), F_OK) != 0) break;  // made, or not a name clash
     }
     if (h.get() < 0) {
       throw std::runtime_error("cannot write '" + path + "': " + internal::LastHdf5Error());
@@ -403,14 +385,7 @@ void WriteGraspFile(const std::string& path, const GraspFile& file) {
       throw std::runtime_error("cannot write '" + path + "': closing: " + reason);
     }
   }
-  auto fail = [&](const std::string& why) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + why);
-  };
-  if (!SyncPath(tmp, false)) fail(std::string("fsync: ") + std::strerror(errno));
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(std::strerror(errno));
-  // The rename itself is durable once the folder is synced.
-  SyncPath(Folder(path), true);
+  internal::CommitTemporary(tmp, path);
 }
 
 GraspFile ReadGraspFile(const std::string& path) {

@@ -108,7 +108,8 @@ struct GraspRecord {
 struct GraspFile {
   std::string object_source;  ///< Path or spec the object was loaded from.
   std::string object_name;    ///< Short name (file stem or spec).
-  double object_scale = 1;    ///< Scale applied to the object when loaded.
+  /// Scale the object was loaded with (meshes::MeshLoadOptions::scale); 0 = none given.
+  double object_scale = 0;
   Eigen::Vector3d object_center = Eigen::Vector3d::Zero();  ///< Contract `center` c [m].
   double object_torque_scale = 1;                           ///< Contract `torque_scale` rho [m].
   std::string hand;     ///< Hand name as given (bundled name or path).

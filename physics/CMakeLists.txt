@@ -11,6 +11,7 @@ endif()
 trigrasp_library(physics
   SOURCES
     physics_object.cc
+    push_ladder.cc
     validation_model.cc
     ${TRIGRASP_PHYSICS_REPLAY}
   DEPS Eigen3::Eigen trigrasp::kinematics trigrasp::meshes

@@ -1,17 +1,21 @@
 // Physics replay (MuJoCo 2.2.2): a three-finger spherical grasp holds, one-sided grasps drop,
-// initial penetration is measured like an independent convex-hull computation.
+// initial penetration is measured like an independent convex-hull computation; the push ladder
+// agrees with direct replays.
 
 #include "physics/grasp_validation.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "physics/physics_object.h"
+#include "physics/push_ladder.h"
 #include "tests/physics/sphere_grasp.h"
 
 namespace trigrasp::physics {
@@ -213,6 +217,43 @@ TEST_F(GraspValidationTest, CoupledHandGetsEqualityConstraints) {
   // barrett8: every joint independent.
   const std::string xml8 = BuildMjcf(hand_, sphere_, Eigen::Isometry3d::Identity(), {});
   EXPECT_EQ(xml8.find("<equality>"), std::string::npos);
+}
+
+bool HoldsAt(const kinematics::HandModel& hand, const PhysicsObject& object, const SphereGrasp& g,
+             ValidationOptions options, double level_g) {
+  options.push_acceleration = level_g * 9.81;
+  return ValidateGrasp(hand, object, g.X_OH, g.joint_values, options).held;
+}
+
+// The push ladder (physics/push_ladder.h) against direct replays: the level it reports is held in
+// a replay of its own and the next level up is dropped, the protocol's verdict is ValidateGrasp's,
+// and the bisection needs at most 4 replays (2 for a grasp the protocol drops).
+TEST_F(GraspValidationTest, PushLadderLevelIsHeldAndTheNextOneIsNot) {
+  const kinematics::HandModel& hand = hand_;
+  const PhysicsObject& sphere = sphere_;
+  const std::vector<double>& levels = PushLadderLevels();
+  ASSERT_TRUE(std::is_sorted(levels.begin(), levels.end()));
+  ValidationOptions options;
+  options.sliding_friction = 1.0;  // the three-finger grip holds at 1 g (grasp_validation_test)
+  const SphereGrasp g = MakeSphereGrasp(hand, kRadius, kCenter, kSpread, {0, 1, 2}, kDistalRatio);
+  const PushLadderResult r = RunPushLadder(hand, sphere, g.X_OH, g.joint_values, options);
+  EXPECT_TRUE(r.held);
+  EXPECT_LE(r.replays, 4);
+  ASSERT_GE(r.max_push_held_g, 1.0);  // the protocol's 1 g is held, so is its level
+  EXPECT_TRUE(HoldsAt(hand, sphere, g, options, r.max_push_held_g));
+  const auto it = std::upper_bound(levels.begin(), levels.end(), r.max_push_held_g);
+  if (it != levels.end()) {
+    EXPECT_FALSE(HoldsAt(hand, sphere, g, options, *it)) << *it << " g";
+  }
+
+  // One finger: the protocol drops it; the ladder looks only below 1 g.
+  const SphereGrasp one = MakeSphereGrasp(hand, kRadius, kCenter, kSpread, {2}, kDistalRatio);
+  const PushLadderResult d = RunPushLadder(hand, sphere, one.X_OH, one.joint_values, options);
+  const ValidationResult v = ValidateGrasp(hand, sphere, one.X_OH, one.joint_values, options);
+  EXPECT_FALSE(d.held);
+  EXPECT_EQ(d.failed_phase, v.failed_phase);
+  EXPECT_LE(d.replays, 2);
+  EXPECT_EQ(d.max_push_held_g > 0, HoldsAt(hand, sphere, one, options, levels.front()));
 }
 
 }  // namespace

@@ -8,9 +8,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 # NO_EXTRAS: no LTO (it would re-optimise every static library at link time, slowly).
-pybind11_add_module(trigrasp_python MODULE NO_EXTRAS trigrasp_module.cc)
+pybind11_add_module(trigrasp_python MODULE NO_EXTRAS trigrasp_module.cc dataset_bindings.cc)
 set_target_properties(trigrasp_python PROPERTIES
   OUTPUT_NAME trigrasp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(trigrasp_python PRIVATE ${TRIGRASP_SOURCE_ROOT})
-target_link_libraries(trigrasp_python PRIVATE trigrasp::json trigrasp::planning)
+target_link_libraries(trigrasp_python PRIVATE trigrasp::dataset trigrasp::json trigrasp::planning)

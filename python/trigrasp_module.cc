@@ -30,6 +30,7 @@
 #include "meshes/object_model.h"
 #include "planning/plan_request.h"
 #include "planning/planner.h"
+#include "python/dataset_bindings.h"
 #include "quality/grasp_quality.h"
 #include "taxonomy/grasp_type.h"
 
@@ -489,6 +490,8 @@ PYBIND11_MODULE(trigrasp, m) {
       "the optimiser's local improvers. 0 for time_limit_ms / max_evaluations = the planner's\n"
       "default / no limit. num_grasps=K: the K best diverse grasps (Plan.grasps, best first;\n"
       "`trigrasp plan --num-grasps K`).");
+
+  AddDatasetBindings(m);
 
   // Viewer page.
   m.def(

@@ -3,6 +3,7 @@
 # the Python module.
 trigrasp_library(json
   SOURCES
+    dataset_json.cc
     kinematics_json.cc
     meshes_json.cc
     output.cc
@@ -12,6 +13,7 @@ trigrasp_library(json
     viewer_page.cc
   DEPS
     nlohmann_json::nlohmann_json
+    trigrasp::dataset
     trigrasp::kinematics
     trigrasp::meshes
     trigrasp::physics

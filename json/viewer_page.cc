@@ -250,6 +250,100 @@ std::vector<Eigen::Isometry3d> PlannedLinkPoses(const kinematics::HandModel& han
   return poses;
 }
 
+namespace {
+
+// Friction-cone drawing settings of a plan.
+struct Cones {
+  double mu = 0.5;
+  int edges = 8;
+  bool frictionless = false;
+};
+
+// Hand link meshes already in the scene: (file, scale) -> index into hand.meshes.
+using MeshIndex = std::map<std::pair<std::string, std::vector<double>>, int>;
+
+// One grasp as the page draws it: {"grasp_type", "quality", "contacts" (with cone edges),
+// "links" (posed link meshes, null without a hand)}. `where` names the grasp in messages; new
+// link meshes are appended to *meshes_json.
+json DrawGrasp(const json& grasp, const std::string& where, const kinematics::HandModel* hand,
+               const Cones& cones, json* meshes_json, MeshIndex* mesh_index) {
+  json out = {{"grasp_type", nullptr},
+              {"quality", nullptr},
+              {"contacts", json::array()},
+              {"links", nullptr}};
+  if (grasp.is_null()) return out;
+  if (!grasp.is_object()) throw std::invalid_argument(where + ": expected a JSON object");
+  if (const json* t = Find(grasp, "type"); t != nullptr && t->is_string()) out["grasp_type"] = *t;
+  if (const json* q = Find(grasp, "quality")) {
+    if (!q->is_object()) throw std::invalid_argument(where + ".quality: expected an object");
+    out["quality"] = *q;
+  }
+  std::vector<std::string> contact_links;
+  if (const json* contacts = Find(grasp, "contacts")) {
+    if (!contacts->is_array()) throw std::invalid_argument(where + ".contacts: expected an array");
+    quality::FrictionCone cone(cones.mu);
+    Eigen::Matrix3Xd edges(3, cones.edges);
+    for (size_t i = 0; i < contacts->size(); ++i) {
+      const json& c = (*contacts)[i];
+      const std::string at = where + ".contacts[" + std::to_string(i) + "]";
+      if (!c.is_object() || Find(c, "point") == nullptr || Find(c, "normal") == nullptr) {
+        throw std::invalid_argument(at + ": needs \"point\" and \"normal\"");
+      }
+      Eigen::Vector3d p = Vector3Field(c["point"], at + ".point");
+      Eigen::Vector3d n = Vector3Field(c["normal"], at + ".normal");
+      if (n.norm() < 1e-9) throw std::invalid_argument(at + ".normal: zero vector");
+      n.normalize();
+      if (cones.frictionless) {
+        edges.col(0) = n;
+      } else {
+        cone.LinearizedEdges(n, edges);
+      }
+      json e = json::array();
+      for (Eigen::Index k = 0; k < edges.cols(); ++k) e.push_back(Vec(edges.col(k)));
+      json drawn = {{"point", Vec(p)}, {"normal", Vec(n)}, {"cone_edges", e}};
+      for (const char* key : {"finger", "link"}) {
+        if (const json* v = Find(c, key); v != nullptr && v->is_string()) drawn[key] = *v;
+      }
+      if (const json* l = Find(c, "link"); l != nullptr && l->is_string()) {
+        contact_links.push_back(l->get<std::string>());
+      }
+      out["contacts"].push_back(drawn);
+    }
+  }
+  if (hand == nullptr) return out;
+  const json* wrist = Find(grasp, "wrist_pose");
+  if (wrist == nullptr) throw std::invalid_argument(where + ".wrist_pose: missing");
+  const Eigen::Isometry3d X_OH = PoseField(*wrist, where + ".wrist_pose");
+  const json* joints = Find(grasp, "joints");
+  const std::vector<Eigen::Isometry3d> X_OL =
+      PlannedLinkPoses(*hand, X_OH, joints != nullptr ? *joints : json());
+  json links = json::array();
+  for (int i = 0; i < hand->num_links(); ++i) {
+    const kinematics::Link& link = hand->link(i);
+    if (link.visual_mesh.empty()) continue;
+    std::vector<double> scale(link.visual_scale.data(), link.visual_scale.data() + 3);
+    auto key = std::make_pair(link.visual_mesh, scale);
+    auto it = mesh_index->find(key);
+    if (it == mesh_index->end()) {
+      meshes::MeshLoadOptions load;
+      load.scale = 1.0;  // URDF meshes are in metres; the scale is applied per axis below.
+      meshes::TriangleMesh mesh = meshes::LoadMesh(link.visual_mesh, load);
+      it = mesh_index->emplace(key, static_cast<int>(meshes_json->size())).first;
+      meshes_json->push_back(MeshJson(mesh, link.visual_scale));
+    }
+    bool in_contact = false;
+    for (const std::string& name : contact_links) in_contact = in_contact || name == link.name;
+    links.push_back({{"name", link.name},
+                     {"mesh", it->second},
+                     {"pose", PoseJson(X_OL[i] * link.X_LV)},
+                     {"in_contact", in_contact}});
+  }
+  out["links"] = links;
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json GraspSceneJson(const nlohmann::json& plan, const meshes::ObjectModel& object,
                               const kinematics::HandModel* hand, const GraspPageOptions& options) {
   if (!plan.is_object()) throw std::invalid_argument("plan: expected a JSON object");
@@ -298,85 +392,30 @@ nlohmann::json GraspSceneJson(const nlohmann::json& plan, const meshes::ObjectMo
                      {"torque_scale", object.torque_scale()},
                      {"mesh", MeshJson(object.mesh())}};
 
-  // Grasp: type, quality, contacts with cone edges, posed hand.
+  // Grasp: type, quality, contacts with cone edges, posed hand; with a grasp set, each grasp's
+  // own (the hand's meshes are shared).
+  const Cones cones{frictionless ? 0.0 : mu, frictionless ? 1 : m, frictionless};
+  json meshes_json = json::array();
+  MeshIndex mesh_index;
   const json* grasp = Find(plan, "grasp");
-  scene["grasp_type"] = nullptr;
-  scene["quality"] = nullptr;
-  scene["contacts"] = json::array();
+  const json drawn = grasp != nullptr
+                         ? DrawGrasp(*grasp, "grasp", hand, cones, &meshes_json, &mesh_index)
+                         : DrawGrasp(json(), "grasp", nullptr, cones, nullptr, nullptr);
+  scene["grasp_type"] = drawn["grasp_type"];
+  scene["quality"] = drawn["quality"];
+  scene["contacts"] = drawn["contacts"];
   scene["hand"] = nullptr;
-  std::vector<std::string> contact_links;
-  if (grasp != nullptr) {
-    if (!grasp->is_object()) throw std::invalid_argument("grasp: expected a JSON object");
-    if (const json* t = Find(*grasp, "type"); t != nullptr && t->is_string()) {
-      scene["grasp_type"] = *t;
+  if (grasp != nullptr && hand != nullptr) {
+    scene["hand"] = {{"name", hand->name()}, {"meshes", meshes_json}, {"links", drawn["links"]}};
+  }
+  if (const json* set = Find(plan, "grasps");
+      set != nullptr && set->is_array() && set->size() > 1) {
+    scene["set"] = json::array();
+    for (size_t i = 0; i < set->size(); ++i) {
+      scene["set"].push_back(DrawGrasp((*set)[i], "grasps[" + std::to_string(i) + "]", hand, cones,
+                                       &meshes_json, &mesh_index));
     }
-    if (const json* q = Find(*grasp, "quality")) {
-      if (!q->is_object()) throw std::invalid_argument("grasp.quality: expected an object");
-      scene["quality"] = *q;
-    }
-    if (const json* contacts = Find(*grasp, "contacts")) {
-      if (!contacts->is_array()) throw std::invalid_argument("grasp.contacts: expected an array");
-      quality::FrictionCone cone(frictionless ? 0.0 : mu);
-      Eigen::Matrix3Xd edges(3, frictionless ? 1 : m);
-      for (size_t i = 0; i < contacts->size(); ++i) {
-        const json& c = (*contacts)[i];
-        std::string where = "grasp.contacts[" + std::to_string(i) + "]";
-        if (!c.is_object() || Find(c, "point") == nullptr || Find(c, "normal") == nullptr) {
-          throw std::invalid_argument(where + ": needs \"point\" and \"normal\"");
-        }
-        Eigen::Vector3d p = Vector3Field(c["point"], where + ".point");
-        Eigen::Vector3d n = Vector3Field(c["normal"], where + ".normal");
-        if (n.norm() < 1e-9) throw std::invalid_argument(where + ".normal: zero vector");
-        n.normalize();
-        if (frictionless) {
-          edges.col(0) = n;
-        } else {
-          cone.LinearizedEdges(n, edges);
-        }
-        json e = json::array();
-        for (Eigen::Index k = 0; k < edges.cols(); ++k) e.push_back(Vec(edges.col(k)));
-        json out = {{"point", Vec(p)}, {"normal", Vec(n)}, {"cone_edges", e}};
-        for (const char* key : {"finger", "link"}) {
-          if (const json* v = Find(c, key); v != nullptr && v->is_string()) out[key] = *v;
-        }
-        if (const json* l = Find(c, "link"); l != nullptr && l->is_string()) {
-          contact_links.push_back(l->get<std::string>());
-        }
-        scene["contacts"].push_back(out);
-      }
-    }
-    if (hand != nullptr) {
-      const json* wrist = Find(*grasp, "wrist_pose");
-      if (wrist == nullptr) throw std::invalid_argument("grasp.wrist_pose: missing");
-      Eigen::Isometry3d X_OH = PoseField(*wrist, "grasp.wrist_pose");
-      const json* joints = Find(*grasp, "joints");
-      std::vector<Eigen::Isometry3d> X_OL =
-          PlannedLinkPoses(*hand, X_OH, joints != nullptr ? *joints : json());
-      json meshes_json = json::array();
-      json links_json = json::array();
-      std::map<std::pair<std::string, std::vector<double>>, int> mesh_index;
-      for (int i = 0; i < hand->num_links(); ++i) {
-        const kinematics::Link& link = hand->link(i);
-        if (link.visual_mesh.empty()) continue;
-        std::vector<double> scale(link.visual_scale.data(), link.visual_scale.data() + 3);
-        auto key = std::make_pair(link.visual_mesh, scale);
-        auto it = mesh_index.find(key);
-        if (it == mesh_index.end()) {
-          meshes::MeshLoadOptions load;
-          load.scale = 1.0;  // URDF meshes are in metres; the scale is applied per axis below.
-          meshes::TriangleMesh mesh = meshes::LoadMesh(link.visual_mesh, load);
-          it = mesh_index.emplace(key, static_cast<int>(meshes_json.size())).first;
-          meshes_json.push_back(MeshJson(mesh, link.visual_scale));
-        }
-        bool in_contact = false;
-        for (const std::string& name : contact_links) in_contact = in_contact || name == link.name;
-        links_json.push_back({{"name", link.name},
-                              {"mesh", it->second},
-                              {"pose", PoseJson(X_OL[i] * link.X_LV)},
-                              {"in_contact", in_contact}});
-      }
-      scene["hand"] = {{"name", hand->name()}, {"meshes", meshes_json}, {"links", links_json}};
-    }
+    if (hand != nullptr && scene["hand"].is_object()) scene["hand"]["meshes"] = meshes_json;
   }
   scene["cone_length"] =
       options.cone_length > 0 ? options.cone_length : 0.3 * object.torque_scale();

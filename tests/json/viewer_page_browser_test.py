@@ -402,3 +402,43 @@ def test_plan_html_writes_a_working_page(tmp_path):
     if plan["grasp"] is not None:
         assert facts["grasp type"] == plan["grasp"]["type"]
         assert facts["contacts"] == str(len(plan["grasp"]["contacts"]))
+
+
+def test_grasp_set_page_has_a_selector(tmp_path):
+    # A dataset grasp file (`trigrasp batch`) on one page: #grasp=N shows grasp N of the file
+    # (read back with h5py here), with a selector over all of them; another grasp puts the hand
+    # elsewhere.
+    import h5py  # python3-h5py (scripts/setup)
+    out = tmp_path / "data"
+    r = run([BIN, "batch", "cylinder:0.03,0.12", "--num-grasps", "4", "--seed", "2", "--quiet",
+             "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    h5 = out / "000000-cylinder_0.03_0.12-barrett8.h5"
+    html = tmp_path / "set.html"
+    r = run([BIN, "view", str(h5), "--out", str(html), "--quiet"])
+    assert r.returncode == 0, r.stderr
+    with h5py.File(h5, "r") as f:
+        types = list(f["grasps/type"].asstr()[:])
+        J = f["grasps/quality/J"][:]
+        offset = f["grasps/contacts/offset"][:]
+    assert len(types) == 4
+    page = (str(tmp_path), str(html))
+    masks = []
+    for i in (0, 3):
+        dom = dump_dom(page, "#grasp=%d" % i)
+        assert re.search(r"<title>([^<]*)</title>", dom).group(1) == "trigrasp viewer: ok"
+        facts = dict(re.findall(r'<th>([^<]*)</th><td data-key="[^"]*">([^<]*)</td>', dom))
+        assert facts["grasp type"] == types[i]
+        assert float(facts["J"]) == pytest.approx(J[i], rel=5e-4)
+        assert int(facts["contacts"]) == offset[i + 1] - offset[i]
+        options = re.findall(r'<option value="(\d+)"[^>]*>([^<]*)</option>', dom)
+        assert [int(v) for v, _ in options] == [0, 1, 2, 3]
+        assert options[i][1].startswith("%d: %s" % (i + 1, types[i]))
+        png = screenshot(page, "set%d.png" % i, "#grasp=%d&hide=panel,object,contacts,cones,"
+                         "primitive" % i)
+        masks.append({(x, y) for x, y, r_, g, b in pixels(png) if is_hand(r_, g, b)})
+    # The two grasps are >= 1 cm or >= 15 deg apart (or of different types): their hands
+    # overlap in less than 90 % of their pixels.
+    a, b = masks
+    assert len(a) > 1000 and len(b) > 1000
+    assert len(a & b) < 0.9 * min(len(a), len(b)), (len(a & b), len(a), len(b))

@@ -136,23 +136,25 @@ function formatNumber(x, digits) {
   return x.toPrecision(digits);
 }
 
-function fillPanel(scene) {
+// The facts table for grasp `g` ({grasp_type, quality, contacts}) of the scene.
+function fillPanel(scene, g) {
   const rows = [
     ['object', scene.object.source],
     ['hand', scene.hand ? scene.hand.name : '—'],
     ['status', scene.status],
-    ['grasp type', scene.grasp_type || '—'],
+    ['grasp type', g.grasp_type || '—'],
   ];
-  if (scene.quality) {
-    rows.push(['force closure', scene.quality.force_closure ? 'yes' : 'no']);
-    rows.push(['J', formatNumber(scene.quality.J, 4)]);
-    rows.push(['J normalized', formatNumber(scene.quality.J_normalized, 4)]);
-    rows.push(['ε (L1)', formatNumber(scene.quality.epsilon, 4)]);
+  if (g.quality) {
+    rows.push(['force closure', g.quality.force_closure ? 'yes' : 'no']);
+    rows.push(['J', formatNumber(g.quality.J, 4)]);
+    rows.push(['J normalized', formatNumber(g.quality.J_normalized, 4)]);
+    rows.push(['ε (L1)', formatNumber(g.quality.epsilon, 4)]);
   }
   rows.push(['friction μ', formatNumber(scene.friction, 3)]);
   rows.push(['cone edges m', String(scene.cone_edges)]);
-  rows.push(['contacts', String(scene.contacts.length)]);
+  rows.push(['contacts', String(g.contacts.length)]);
   const table = document.getElementById('viewer-facts');
+  table.replaceChildren();
   for (const [k, v] of rows) {
     const tr = document.createElement('tr');
     const th = document.createElement('th');
@@ -172,9 +174,44 @@ function hiddenFromHash() {
   return new Set(m ? m[1].split(',') : []);
 }
 
+// The grasp of a set the page opens with: #grasp=N (0 = the best), else 0.
+function graspFromHash(count) {
+  const m = /(?:^|[#&])grasp=([0-9]+)/.exec(window.location.hash);
+  const i = m ? Number(m[1]) : 0;
+  return i < count ? i : 0;
+}
+
+// A grasp selector in the panel for a grasp set: "1: spherical, J = 1.23", ...; calls
+// onSelect(index) on change.
+function addGraspSelector(set, selected, onSelect) {
+  const label = document.createElement('label');
+  label.textContent = 'grasp ';
+  const select = document.createElement('select');
+  select.id = 'viewer-grasp';
+  set.forEach((g, i) => {
+    const option = document.createElement('option');
+    option.value = String(i);
+    const J = g.quality ? formatNumber(g.quality.J, 3) : '—';
+    option.textContent = `${i + 1}: ${g.grasp_type || '—'}, J = ${J}`;
+    select.append(option);
+  });
+  select.value = String(selected);
+  select.addEventListener('change', () => onSelect(Number(select.value)));
+  label.append(select, ` of ${set.length}`);
+  const div = document.createElement('div');
+  div.id = 'viewer-set';
+  div.append(label);
+  document.getElementById('viewer-facts').before(div);
+}
+
 function main() {
   const scene = JSON.parse(document.getElementById('trigrasp-scene').textContent);
-  fillPanel(scene);
+  const set = scene.set && scene.set.length > 1 ? scene.set : null;
+  let current = set ? graspFromHash(set.length) : 0;
+  const grasp = () => set ? set[current] :
+      {grasp_type: scene.grasp_type, quality: scene.quality, contacts: scene.contacts,
+       links: scene.hand ? scene.hand.links : null};
+  fillPanel(scene, grasp());
   const hidden = hiddenFromHash();
   if (hidden.has('panel')) document.getElementById('viewer-panel').hidden = true;
 
@@ -206,38 +243,41 @@ function main() {
   objectLayer.add(new THREE.Mesh(objectGeometry, new THREE.MeshLambertMaterial(
       {color: kColors.object, side: THREE.DoubleSide})));
 
-  // Posed hand: each link's mesh at X_OL (the plan's wrist pose times FK).
+  // Posed hand (each link's mesh at X_OL: the grasp's wrist pose times FK), contacts and
+  // friction cones of the shown grasp; a set's selector redraws them.
   const handLayer = layer('hand');
-  if (scene.hand) {
-    const geometries = scene.hand.meshes.map(makeGeometry);
-    for (const link of scene.hand.links) {
+  const geometries = scene.hand ? scene.hand.meshes.map(makeGeometry) : [];
+  const radius = objectGeometry.boundingSphere.radius;
+  const coneLength = scene.cone_length > 0 ? scene.cone_length : 0.25 * radius;
+  const contactLayer = layer('contacts');
+  const coneLayer = layer('cones');
+  const dot = new THREE.SphereGeometry(0.06 * coneLength, 12, 8);
+  function drawGrasp(g) {
+    handLayer.clear();
+    contactLayer.clear();
+    coneLayer.clear();
+    for (const link of (scene.hand && g.links) || []) {
       const mesh = new THREE.Mesh(geometries[link.mesh], new THREE.MeshLambertMaterial(
           {color: link.in_contact ? kColors.handContact : kColors.hand, side: THREE.DoubleSide}));
       mesh.name = link.name;
       setPose(mesh, link.pose);
       handLayer.add(mesh);
     }
+    for (const c of g.contacts) {
+      const s = new THREE.Mesh(dot, new THREE.MeshBasicMaterial(
+          {color: kColors.contact, depthTest: false, transparent: true}));
+      s.renderOrder = 11;
+      s.position.copy(vec(c.point));
+      contactLayer.add(s);
+      const n = vec(c.normal).normalize();
+      const arrow = new THREE.ArrowHelper(n, vec(c.point).addScaledVector(n, -coneLength * 1.2),
+                                          coneLength * 1.2, kColors.contact,
+                                          0.25 * coneLength, 0.12 * coneLength);
+      contactLayer.add(arrow);
+      coneLayer.add(makeCone(c, coneLength));
+    }
   }
-
-  // Contacts and friction cones.
-  const radius = objectGeometry.boundingSphere.radius;
-  const coneLength = scene.cone_length > 0 ? scene.cone_length : 0.25 * radius;
-  const contactLayer = layer('contacts');
-  const coneLayer = layer('cones');
-  const dot = new THREE.SphereGeometry(0.06 * coneLength, 12, 8);
-  for (const c of scene.contacts) {
-    const s = new THREE.Mesh(dot, new THREE.MeshBasicMaterial(
-        {color: kColors.contact, depthTest: false, transparent: true}));
-    s.renderOrder = 11;
-    s.position.copy(vec(c.point));
-    contactLayer.add(s);
-    const n = vec(c.normal).normalize();
-    const arrow = new THREE.ArrowHelper(n, vec(c.point).addScaledVector(n, -coneLength * 1.2),
-                                        coneLength * 1.2, kColors.contact,
-                                        0.25 * coneLength, 0.12 * coneLength);
-    contactLayer.add(arrow);
-    coneLayer.add(makeCone(c, coneLength));
-  }
+  drawGrasp(grasp());
 
   // Virtual primitive (toggle).
   const primitiveLayer = layer('primitive');
@@ -298,6 +338,15 @@ function main() {
     renderer.setSize(window.innerWidth, window.innerHeight, false);
     render();
   });
+
+  if (set) {
+    addGraspSelector(set, current, (i) => {
+      current = i;
+      fillPanel(scene, grasp());
+      drawGrasp(grasp());
+      render();
+    });
+  }
 
   // Toggles.
   for (const box of document.querySelectorAll('#viewer-toggles input[data-layer]')) {

@@ -8,6 +8,6 @@ function(trigrasp_benchmark name)
 endfunction()
 
 # Mirrors the library folders; planner/ holds the scaling benchmarks.
-foreach(dir quality meshes kinematics taxonomy planning planner)
+foreach(dir quality meshes kinematics taxonomy planning planner dataset)
   add_subdirectory(${dir})
 endforeach()

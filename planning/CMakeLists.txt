@@ -8,6 +8,7 @@ trigrasp_library(planning
     internal/grasp_nlp.cc
     internal/hand_stage.cc
     internal/nlp_polish.cc
+    internal/plan_messages.cc
     internal/query_budget.cc
     internal/sampler.cc
     optimizer.cc

@@ -142,9 +142,9 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   r.accepted = r.force_closure && r.reach_ok && r.surface_ok && r.penetration_ok && r.table_ok &&
                r.limits_ok;
   if (!r.force_closure) {
-    r.reason = "not force closure";
+    r.reason = "the contacts are not force closure";
   } else if (!r.limits_ok) {
-    r.reason = "joints outside their limits";
+    r.reason = "the joints are outside their limits";
   } else if (!r.reach_ok) {
     r.reason = "a pad is " + Mm(r.max_reach_error_m) + " from its contact (limit " +
                Mm(options.max_reach_error_m) + ")";

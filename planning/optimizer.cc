@@ -15,6 +15,7 @@
 #include "planning/grasp_set.h"
 #include "planning/internal/hand_stage.h"
 #include "planning/internal/nlp_polish.h"
+#include "planning/internal/plan_messages.h"
 #include "planning/internal/query_budget.h"
 #include "planning/internal/sampler.h"
 #include "quality/grasp_quality.h"
@@ -119,8 +120,11 @@ class OptimizerRun {
   long consecutive_misses_ = 0;
   double explore_work_ = 0, climb_work_ = 0, ipopt_work_ = 0;
   bool any_force_closure_ = false;
+  bool any_contacts_ = false;
   bool too_small_ = false;
-  std::string last_reason_ = "no sample was evaluated";
+  std::string too_small_reason_;         // why the object is below the acceptance tolerances
+  std::string last_ray_failure_;         // why the last preform gave no contacts
+  std::string last_acceptance_failure_;  // why the last realised grasp was rejected
 };
 
 OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& options,
@@ -141,7 +145,7 @@ OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& o
 
 void OptimizerRun::Execute() {
   if (std::string why; TooSmallForAcceptance(object_, request_.acceptance, &why)) {
-    last_reason_ = why;
+    too_small_reason_ = why;
     too_small_ = true;
     Finish();
     return;
@@ -204,6 +208,7 @@ void OptimizerRun::ExploreOne() {
   sampler_->Report(e.merit);
   explore_evaluations_ += budget_.evaluations() - evaluations;
   consecutive_misses_ = e.outcome == Outcome::kRayMissed ? consecutive_misses_ + 1 : 0;
+  if (e.outcome != Outcome::kRayMissed) any_contacts_ = true;
   if (e.outcome != Outcome::kRayMissed && e.outcome != Outcome::kNotForceClosure) {
     any_force_closure_ = true;
   }
@@ -213,8 +218,10 @@ void OptimizerRun::ExploreOne() {
     c.theta = s.theta;
     c.grasp = *e.grasp;
     Offer(std::move(c));
-  } else if (e.outcome != Outcome::kPruned) {
-    last_reason_ = e.reason;
+  } else if (e.outcome == Outcome::kRayMissed) {
+    last_ray_failure_ = e.reason;
+  } else if (e.outcome == Outcome::kRejected) {
+    last_acceptance_failure_ = e.reason;
   }
   explore_work_ += kSampleCost + kRealizationCost * (hand_stage_->realizations() - realizations);
   result_->summary.explore_ms += MsSince(t0);
@@ -380,7 +387,7 @@ void OptimizerRun::Finish() {
     const AcceptanceReport rep =
         CheckAcceptance(object_, hand_, c.grasp, exact_acceptance_, &data_);
     if (!rep.accepted) {
-      last_reason_ = "final check: " + rep.reason;
+      last_acceptance_failure_ = rep.reason + ", in the exact re-check of the best grasp";
       continue;
     }
     StoreAcceptanceMeasures(rep, &c.grasp);
@@ -392,7 +399,7 @@ void OptimizerRun::Finish() {
   }
   if (set_ && plan.grasp) {
     plan.grasps = FinalizeGrasps(set_->Take(), object_, hand_, request_.quality,
-                                 request_.acceptance, &data_, &last_reason_);
+                                 request_.acceptance, &data_, &last_acceptance_failure_);
     // Best first as with K = 1: J, ties (kTieTolerance) broken by ε. The collector ranks by
     // J_normalized alone, so the grasp K = 1 returns leads the set, replacing any near it.
     const PlannedGrasp& best = *plan.grasp;
@@ -429,26 +436,25 @@ void OptimizerRun::Finish() {
   plan.stats.seeds_tried = s.chains;
   if (plan.grasp) {
     plan.status = PlanStatus::kSuccess;
-    std::ostringstream msg;
-    msg << taxonomy::GraspTypeName(plan.grasp->type) << " grasp, J = " << plan.grasp->quality.J
-        << " (" << GraspOriginName(*s.origin) << ")";
-    plan.message = msg.str();
+    plan.message =
+        internal::AcceptedMessage(plan.grasp->type, plan.grasp->quality.J, budget_.evaluations(),
+                                  static_cast<int>(plan.grasps.size()));
   } else if (too_small_) {
     plan.status = PlanStatus::kUnreachable;
-    plan.message = last_reason_;
+    plan.message = too_small_reason_;
   } else if (budget_.time_hit() && s.realizations > 0) {
     // The search went on until the limit and every grasp it realised was rejected.
     plan.status = PlanStatus::kUnreachable;
-    plan.message = "no grasp passed acceptance within the time limit: " + last_reason_;
+    plan.message = internal::UnreachableMessage(last_acceptance_failure_);
   } else if (budget_.time_hit()) {
     plan.status = PlanStatus::kTimeLimit;
-    plan.message = "time limit reached before any grasp was accepted";
+    plan.message = "the time limit ran out before any grasp was accepted";
   } else if (!any_force_closure_) {
     plan.status = PlanStatus::kNoForceClosure;
-    plan.message = "no force-closure contact set found (last: " + last_reason_ + ")";
+    plan.message = internal::NoForceClosureMessage(any_contacts_, last_ray_failure_);
   } else {
     plan.status = PlanStatus::kUnreachable;
-    plan.message = "no grasp passed acceptance: " + last_reason_;
+    plan.message = internal::UnreachableMessage(last_acceptance_failure_);
   }
   s.time_ms = budget_.ElapsedMs();
   plan.stats.time_ms = s.time_ms;

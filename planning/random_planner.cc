@@ -10,6 +10,7 @@
 
 #include "kinematics/hand_data.h"
 #include "planning/grasp_set.h"
+#include "planning/internal/plan_messages.h"
 #include "planning/internal/query_budget.h"
 #include "planning/realize.h"
 #include "quality/ray_shooting.h"
@@ -85,7 +86,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   bool time_out = false;
   bool any_force_closure = false;
   bool any_contacts = false;
-  std::string last_rejection;
+  std::string last_ray_failure;         // why the last preform gave no contacts
+  std::string last_acceptance_failure;  // why the last realised grasp was rejected
   // Every accepted grasp goes to the set; the search ends when it holds K grasps with
   // J >= j_threshold (K = 1: the first such grasp, the paper's Step 5), or the budget ends.
   GraspCollector set(request.num_grasps, request.diversity);
@@ -129,8 +131,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
         double score;
         if (preform.ComputeContacts(object, theta, &contacts) != taxonomy::PreformStatus::kOk) {
           score = -4.0;
-          last_rejection =
-              std::string("ray ") + std::string(taxonomy::PreformStatusName(contacts.status));
+          last_ray_failure = internal::PreformFailureSentence(contacts.status);
         } else {
           any_contacts = true;
           // Step 4: force closure and J by ray shooting.
@@ -141,7 +142,6 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
           result.stats.quality_evaluations = budget.evaluations();
           if (!rs.force_closure) {
             score = rs.J_normalized - 2.0;
-            last_rejection = "contacts not force closure";
           } else {
             any_force_closure = true;
             kinematics::IkResult ik;
@@ -163,10 +163,9 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
               best_accepted_jn = std::max(best_accepted_jn, rs.J_normalized);
               set.Offer(std::move(g));
               if (rs.J >= options.j_threshold) break;  // this chain is done
-              last_rejection = "J below the threshold";
             } else {
               score = rs.J_normalized - 1.0;
-              last_rejection = report.reason;
+              last_acceptance_failure = report.reason;
             }
           }
         }
@@ -181,19 +180,13 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   // The reported quality (the full evaluation, with epsilon and volume, of the final contacts)
   // and exact acceptance measures: the loop's check bounds penetrations within the limit only.
   result.grasps = FinalizeGrasps(set.Take(), object, hand, request.quality, request.acceptance,
-                                 &data, &last_rejection);
+                                 &data, &last_acceptance_failure);
   if (!result.grasps.empty()) {
     const PlannedGrasp& best = result.grasps.front();
     result.status = PlanStatus::kSuccess;
     result.message =
-        (request.num_grasps == 1
-             ? std::string(taxonomy::GraspTypeName(best.type)) + " grasp accepted" +
-                   Format(" (J = %.4g)", best.quality.J)
-             : Format("%.0f grasps accepted", static_cast<double>(result.grasps.size())) +
-                   " (best: " + std::string(taxonomy::GraspTypeName(best.type)) +
-                   Format(", J = %.4g)", best.quality.J)) +
-        Format(" after %.0f quality evaluations",
-               static_cast<double>(result.stats.quality_evaluations));
+        internal::AcceptedMessage(best.type, best.quality.J, result.stats.quality_evaluations,
+                                  static_cast<int>(result.grasps.size()));
     result.grasp = best;
   } else if (time_out) {
     result.status = PlanStatus::kTimeLimit;
@@ -201,14 +194,10 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
         Format("time limit of %.0f ms reached before a grasp was accepted", budget.time_limit_ms());
   } else if (any_force_closure) {
     result.status = PlanStatus::kUnreachable;
-    result.message =
-        "force-closure contacts were found but the hand could not realise them (last: " +
-        last_rejection + ")";
+    result.message = internal::UnreachableMessage(last_acceptance_failure);
   } else {
     result.status = PlanStatus::kNoForceClosure;
-    result.message = any_contacts
-                         ? "no force-closure contact set was found"
-                         : "no preform gave contacts on the object (last: " + last_rejection + ")";
+    result.message = internal::NoForceClosureMessage(any_contacts, last_ray_failure);
   }
   result.stats.time_ms = budget.ElapsedMs();
   return result;

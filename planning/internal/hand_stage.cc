@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "planning/internal/plan_messages.h"
+
 namespace trigrasp::planning::internal {
 
 HandStage::HandStage(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
@@ -24,7 +26,7 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
                                    const taxonomy::PreformVector& theta, double bound) {
   HandEvaluation e;
   if (preform.ComputeContacts(object_, theta, &contacts_) != taxonomy::PreformStatus::kOk) {
-    e.reason = std::string("ray ") + std::string(taxonomy::PreformStatusName(contacts_.status));
+    e.reason = PreformFailureSentence(contacts_.status);
     return e;
   }
   const int n = contacts_.count;
@@ -37,7 +39,7 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
   if (!rs.force_closure) {
     e.outcome = HandEvaluation::Outcome::kNotForceClosure;
     e.merit = -3.0 + 0.5 * (rs.J_normalized + 1.0);  // [-3, -2]
-    e.reason = "contacts not force closure";
+    e.reason = "the contacts are not force closure";
     return e;
   }
   if (!(rs.J_normalized > bound)) {

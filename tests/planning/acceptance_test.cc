@@ -125,7 +125,7 @@ TEST_F(AcceptanceTest, AcceptanceRejectsEachViolation) {
   weak.quality.J = -0.5;
   const AcceptanceReport rw = CheckAcceptance(object, *hand_, weak, ao, &data);
   EXPECT_FALSE(rw.accepted);
-  EXPECT_EQ(rw.reason, "not force closure");
+  EXPECT_EQ(rw.reason, "the contacts are not force closure");
   // A table plane 0.5 m above the object's top: every link is below it.
   AcceptanceOptions table = ao;
   table.table = true;

@@ -2,15 +2,13 @@
 
 namespace trigrasp::cli {
 
-// Commands are added here as their <name>_command.cc lands.
+// Every command, in the order `trigrasp --help` lists them.
 void RegisterCommands(CLI::App& app, ExitCode* code) {
   AddQualityCommand(app, code);
   AddFkCommand(app, code);
   AddInfoCommand(app, code);
   AddFitCommand(app, code);
   AddValidateCommand(app, code);
-  (void)app;
-  (void)code;
   AddViewCommand(app, code);
   AddPlanCommand(app, code);
   AddBatchCommand(app, code);

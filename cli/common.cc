@@ -14,6 +14,18 @@
 
 namespace trigrasp::cli {
 
+void AddCommonOptions(CLI::App* cmd, CommonArgs* args, const std::string& details,
+                      const std::string& example) {
+  cmd->add_option("--out,-o", args->out, "Write the output here (atomically) instead of stdout");
+  cmd->add_flag(
+      "--quiet,-q", args->quiet,
+      "No progress lines on stderr (they are shown only on a terminal); errors still are");
+  std::string footer = details;
+  if (!footer.empty() && footer.back() != '\n') footer += '\n';
+  footer += "Example:\n" + example;
+  cmd->footer(footer);
+}
+
 void WriteOutput(const std::string& path, const std::string& text) {
   if (path.empty() || path == "-") {
     std::cout << text << '\n';

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the trigrasp commands: errors that end in exit 2, output to stdout or a file.
 
+#include <CLI/CLI.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,17 @@ class UsageError : public std::runtime_error {
 struct ExitCode {
   int value = 0;
 };
+
+/// The options every command takes: where the document goes and whether progress is shown.
+struct CommonArgs {
+  std::string out;     ///< --out FILE: write the document there (atomically); "" or "-" = stdout.
+  bool quiet = false;  ///< --quiet: no progress or "wrote" lines on stderr (errors still are).
+};
+
+/// @brief Adds the common options (--out,-o and --quiet,-q) to `cmd`, bound to `*args`, and its
+/// help footer: `details` (may be empty), then "Example:" and the example lines.
+void AddCommonOptions(CLI::App* cmd, CommonArgs* args, const std::string& details,
+                      const std::string& example);
 
 /// Writes `text` (plus a newline) to stdout when `path` is empty or "-", else atomically to `path`
 /// (json::WriteFileAtomically). On failure a UsageError names the path.

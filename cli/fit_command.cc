@@ -24,8 +24,6 @@ Output (contract §6): {"primitive": "box"|"sphere"|"cylinder"|"cone", "dimensio
 fit_score = (hull volume / primitive volume) * exp(-rms distance from the primitive's surface
   to the hull / primitive circumradius), in (0, 1]. The simplest class (sphere < cylinder <
   box < cone) within 0.03 of the best score is chosen; a cone only if it tapers by >= 20 %.
-Example:
-  trigrasp fit meshes/data/ycb/005_tomato_soup_can.obj --out can_fit.json
 Exit codes: 0 done, 2 bad input (one line on stderr).
 )";
 
@@ -35,8 +33,8 @@ void AddFitCommand(CLI::App& app, ExitCode* code) {
   auto args = std::make_shared<ObjectArgs>();
   CLI::App* cmd = app.add_subcommand(
       "fit", "The virtual primitive (box, sphere, cylinder, cone) enclosing an object");
-  AddObjectArgs(cmd, args.get());
-  cmd->footer(kFitFooter);
+  AddObjectArgs(cmd, args.get(), kFitFooter,
+                "  trigrasp fit meshes/data/ycb/005_tomato_soup_can.obj --out can_fit.json\n");
   cmd->callback([args, cmd, code]() {
     const meshes::ObjectModel object = LoadObjectFromArgs(*cmd, *args);
     meshes::FitResult fit;
@@ -45,7 +43,7 @@ void AddFitCommand(CLI::App& app, ExitCode* code) {
     } catch (const std::invalid_argument& e) {
       throw UsageError("object '" + args->object + "': " + e.what());
     }
-    WriteOutput(args->out, json::Dump(json::FitResultToJson(fit)));
+    WriteOutput(args->common.out, json::Dump(json::FitResultToJson(fit)));
     code->value = 0;
   });
 }

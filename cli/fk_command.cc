@@ -19,7 +19,7 @@ namespace {
 struct FkArgs {
   std::string hand = "barrett8";
   std::string joints = "{}";
-  std::string out;
+  CommonArgs common;
 };
 
 void RunFk(const FkArgs& args, ExitCode* code) {
@@ -39,7 +39,7 @@ void RunFk(const FkArgs& args, ExitCode* code) {
   const Eigen::VectorXd q = json::ParseHandJoints(hand, joints);
   kinematics::HandData data(hand);
   kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
-  WriteOutput(args.out, json::Dump(json::HandFkJson(hand, data)));
+  WriteOutput(args.common.out, json::Dump(json::HandFkJson(hand, data)));
   code->value = 0;
 }
 
@@ -56,12 +56,12 @@ void AddFkCommand(CLI::App& app, ExitCode* code) {
                   "JSON object {joint_name: value} (radians/metres; any URDF joint, missing = 0), "
                   "or a file holding it ('-' = stdin)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
-  cmd->footer(
-      "Example:\n"
-      "  trigrasp fk --hand bh282 --joints '{\"bh_j11_joint\": 0.5, \"bh_j12_joint\": 1.0}'\n"
-      "prints {\"links\": {name: {\"position\", \"quaternion\" [w,x,y,z]}}, \"pads\": {...}}\n"
-      "in the hand base frame (the URDF root link).");
+  AddCommonOptions(
+      cmd, &args->common,
+      "Prints {\"hand\", \"root_link\", \"joints\", \"links\": {name: {\"position\", "
+      "\"quaternion\" [w,x,y,z]}}, \"pads\": {...}} in the hand base frame (the URDF root link).\n"
+      "Exit codes: 0 done, 2 bad input (one line on stderr).",
+      "  trigrasp fk --hand bh282 --joints '{\"bh_j11_joint\": 0.5, \"bh_j12_joint\": 1.0}'\n");
   cmd->callback([args, code] { RunFk(*args, code); });
 }
 

@@ -22,8 +22,6 @@ Output: {"source", "triangles", "vertices", "watertight", "closed", "center", "t
   "degenerate_dropped", "warnings", "analytic"}
 Files are taken as metres; a bounding box diagonal over 2 m or largest extent under 5 mm is
 refused unless --scale is given (e.g. --scale 0.001 for millimetres).
-Example:
-  trigrasp info meshes/data/ycb/013_apple.obj
 Exit codes: 0 done, 2 bad input (one line on stderr).
 )";
 
@@ -33,11 +31,10 @@ void AddInfoCommand(CLI::App& app, ExitCode* code) {
   auto args = std::make_shared<ObjectArgs>();
   CLI::App* cmd = app.add_subcommand(
       "info", "Mesh statistics: triangles, vertices, watertight, center, torque_scale, bounds");
-  AddObjectArgs(cmd, args.get());
-  cmd->footer(kInfoFooter);
+  AddObjectArgs(cmd, args.get(), kInfoFooter, "  trigrasp info 013_apple --out apple_info.json\n");
   cmd->callback([args, cmd, code]() {
     const meshes::ObjectModel object = LoadObjectFromArgs(*cmd, *args);
-    WriteOutput(args->out, json::Dump(json::ObjectInfoToJson(object)));
+    WriteOutput(args->common.out, json::Dump(json::ObjectInfoToJson(object)));
     code->value = 0;
   });
 }

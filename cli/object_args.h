@@ -12,16 +12,17 @@ namespace trigrasp::cli {
 
 struct ObjectArgs {
   std::string object;
-  std::string out;
   double scale = 0;
+  CommonArgs common;
 };
 
-/// Adds OBJECT, --scale and --out to `cmd`, bound to `*args`.
-inline void AddObjectArgs(CLI::App* cmd, ObjectArgs* args) {
+/// Adds OBJECT, --scale and the common options (footer: `details` and `example`) to `cmd`.
+inline void AddObjectArgs(CLI::App* cmd, ObjectArgs* args, const std::string& details,
+                          const std::string& example) {
   cmd->add_option("OBJECT", args->object, "Mesh file, primitive spec, cup, flask")->required();
   cmd->add_option("--scale", args->scale,
                   "Multiply mesh coordinates by this factor (> 0); disables the unit check");
-  cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
+  AddCommonOptions(cmd, &args->common, details, example);
 }
 
 /// Loads the object the arguments name; a given --scale must be > 0 (UsageError otherwise).

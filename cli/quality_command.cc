@@ -21,16 +21,19 @@ constexpr const char* kQualityFooter =
     "torsional_friction": 0.0,                soft_finger only [m]
     "center": [0,0,0], "torque_scale": max |p_i - center| }
 Output: {"force_closure", "J" (null = +inf), "J_normalized", "epsilon", "volume", "s", "d"}
-Example (three fingers at 0, 100 and 240 degrees on a 3 cm sphere, mu = 0.5):
+Exit codes: 0 evaluated (force closure or not), 2 bad input (one line on stderr).
+)";
+
+constexpr const char* kQualityExample =
+    R"(  # three fingers at 0, 100 and 240 degrees on a 3 cm sphere, mu = 0.5
   echo '{"contacts": [{"point": [0.03, 0, 0], "normal": [-1, 0, 0]},
      {"point": [-0.0052094, 0.0295442, 0], "normal": [0.1736482, -0.9848078, 0]},
      {"point": [-0.015, -0.0259808, 0], "normal": [0.5, 0.8660254, 0]}]}' | trigrasp quality -
-Exit codes: 0 evaluated (force closure or not), 2 bad input (one line on stderr).
 )";
 
 struct QualityArgs {
   std::string input;
-  std::string out;
+  CommonArgs common;
 };
 
 }  // namespace
@@ -40,8 +43,7 @@ void AddQualityCommand(CLI::App& app, ExitCode* code) {
   CLI::App* cmd = app.add_subcommand(
       "quality", "Evaluate one grasp given as contacts: force closure, J, epsilon, volume");
   cmd->add_option("FILE", args->input, "Grasp JSON file ('-' = stdin)")->required();
-  cmd->add_option("--out", args->out, "Write the JSON here (atomically) instead of stdout");
-  cmd->footer(kQualityFooter);
+  AddCommonOptions(cmd, &args->common, kQualityFooter, kQualityExample);
   cmd->callback([args, code]() {
     const std::string source = args->input == "-" ? "<stdin>" : args->input;
     const std::string text = ReadTextFile(args->input);
@@ -53,7 +55,7 @@ void AddQualityCommand(CLI::App& app, ExitCode* code) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(source + ": " + e.what());
     }
-    WriteOutput(args->out, json::Dump(result));
+    WriteOutput(args->common.out, json::Dump(result));
     code->value = 0;
   });
 }

@@ -22,10 +22,9 @@ namespace {
 
 struct ViewArgs {
   std::string plan_path;
-  std::string out;
   std::string object;
   std::string title;
-  bool quiet = false;
+  CommonArgs common;
 };
 
 // A grasp file of a dataset (`trigrasp batch`): its grasp set on one page, with a selector.
@@ -57,10 +56,11 @@ void RunView(const ViewArgs& args) {
       throw UsageError("'" + args.plan_path + "': " + e.what());
     }
     const std::string out =
-        args.out.empty() ? std::filesystem::path(args.plan_path).replace_extension(".html").string()
-                         : args.out;
+        args.common.out.empty()
+            ? std::filesystem::path(args.plan_path).replace_extension(".html").string()
+            : args.common.out;
     WriteOutput(out, page);
-    if (!args.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
+    if (!args.common.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
     return;
   }
   nlohmann::json plan;
@@ -76,7 +76,7 @@ void RunView(const ViewArgs& args) {
     }
     plan["object"]["source"] = args.object;
   }
-  std::string out = args.out;
+  std::string out = args.common.out;
   if (out.empty()) {
     if (args.plan_path == "-") {
       out = "-";
@@ -99,7 +99,7 @@ void RunView(const ViewArgs& args) {
     throw UsageError("'" + args.plan_path + "': " + e.what());
   }
   WriteOutput(out, page);
-  if (!args.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
+  if (!args.common.quiet && out != "-") std::cerr << "trigrasp view: wrote " << out << '\n';
 }
 
 }  // namespace
@@ -108,25 +108,24 @@ void AddViewCommand(CLI::App& app, ExitCode* code) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* cmd = app.add_subcommand(
       "view", "Write a self-contained HTML page that shows a planned grasp in 3-D");
-  cmd->footer(
-      "The page shows the object, the posed hand, the contacts with their friction cones, the\n"
-      "virtual primitive, and the grasp type, J, epsilon and status; drag to orbit, wheel to\n"
-      "zoom. three.js is bundled into the page: opening it fetches nothing.\n\n"
-      "A plan with a grasp set (--num-grasps) or a dataset grasp file shows every grasp, with a\n"
-      "selector (#grasp=N in the page address opens grasp N, 0 = the best).\n\n"
-      "Example:\n"
-      "  trigrasp plan cylinder:0.03,0.12 --out grasp.json\n"
-      "  trigrasp view grasp.json --out grasp.html\n"
-      "  trigrasp view data/000003-013_apple-barrett8.h5");
   cmd->add_option("GRASP", args->plan_path,
                   "Plan JSON written by `trigrasp plan` (- = stdin), or a grasp file (.h5) of a "
                   "`trigrasp batch` dataset")
       ->required();
-  cmd->add_option("--out,-o", args->out, "Page to write (default: GRASP with .html; - = stdout)");
   cmd->add_option("--object", args->object,
                   "Object to draw instead of the plan's object.source (mesh file or spec)");
   cmd->add_option("--title", args->title, "Page heading (default: trigrasp: <object name>)");
-  cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on stderr");
+  AddCommonOptions(
+      cmd, &args->common,
+      "The page shows the object, the posed hand, the contacts with their friction cones, the\n"
+      "virtual primitive, and the grasp type, J, epsilon and status; drag to orbit, wheel to\n"
+      "zoom. three.js is bundled into the page: opening it fetches nothing. --out defaults to\n"
+      "GRASP with .html (- = stdout).\n\n"
+      "A plan with a grasp set (--num-grasps) or a dataset grasp file shows every grasp, with a\n"
+      "selector (#grasp=N in the page address opens grasp N, 0 = the best).",
+      "  trigrasp plan cylinder:0.03,0.12 --out grasp.json\n"
+      "  trigrasp view grasp.json --out grasp.html\n"
+      "  trigrasp view data/000003-013_apple-barrett8.h5\n");
   cmd->callback([args, code]() {
     RunView(*args);
     code->value = 0;

@@ -2,6 +2,7 @@
 //
 // A thin adapter: options -> planning::MakePlanRequest + planning::PlannerOptions ->
 // planning::Plan -> json::PlanToJson -> stdout or --out, and the viewer page for --html.
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -35,14 +36,16 @@ Output (contract §7): {"status", "message", "object", "hand", "planner", "setti
 "grasps": [up to K such grasps, best first, pairwise diverse: another grasp type, or the wrist
 >= 1 cm or >= 15 deg from every kept grasp of its type] and "grasp" = grasps[0].
 Exit codes: 0 grasp found, 1 no acceptable grasp (JSON still written, "message" says why),
-2 bad input.
-Examples:
-  trigrasp plan meshes/data/ycb/005_tomato_soup_can.obj --out grasp.json --html grasp.html
+2 bad input.)";
+
+constexpr const char* kPlanExample =
+    R"(  trigrasp plan 005_tomato_soup_can --out grasp.json --html grasp.html
   trigrasp plan box:0.06,0.04,0.2 --planner random --seed 3 --grasp-type pinch
-  trigrasp plan 013_apple --planner random --num-grasps 16 --out apple_set.json)";
+  trigrasp plan 013_apple --planner random --num-grasps 16 --out apple_set.json
+)";
 
 struct PlanArgs {
-  bool quiet = false;
+  CommonArgs common;
   std::string object;
   std::string hand = "barrett8";
   std::string planner = "optimize";
@@ -55,7 +58,6 @@ struct PlanArgs {
   int num_grasps = 1;
   bool num_grasps_given = false;  // then the JSON has the "grasps" array, also for K = 1
   bool table = false;
-  std::string out;
   std::string html;
   // Random planner (paper Steps 1-6).
   int trials = 20;
@@ -104,9 +106,17 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
     throw UsageError(std::string("--grasp-type: ") + e.what());
   }
 
+  // The time limit covers the whole query: loading and fitting count against it.
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
   const meshes::ObjectModel object = meshes::LoadObject(a.object);
   const kinematics::HandModel hand = kinematics::LoadHand(a.hand);
+  const double load_ms = ms_since(start);
   planning::PlanRequest request = planning::MakePlanRequest(object, hand, types);
+  const double fit_ms = ms_since(start) - load_ms;
   request.quality.friction = a.friction;
   request.quality.cone_edges = a.cone_edges;
   request.acceptance.table = a.table;
@@ -114,11 +124,14 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
   request.budget.max_evaluations = a.max_evaluations;
   request.seed = a.seed;
   request.num_grasps = a.num_grasps;
+  request.budget.spent_ms = load_ms + fit_ms;
 
-  const planning::PlanResult result = planning::Plan(request, options);
+  planning::PlanResult result = planning::Plan(request, options);
+  result.stats.load_ms = load_ms;
+  result.stats.fit_ms = fit_ms;
   const nlohmann::json plan =
       json::PlanToJson(request, options, result, a.hand, /*grasp_set=*/a.num_grasps_given);
-  WriteOutput(a.out, json::Dump(plan));
+  WriteOutput(a.common.out, json::Dump(plan));
   if (!a.html.empty()) WriteOutput(a.html, json::GraspPageHtml(plan, object, &hand));
   code->value = result.status == planning::PlanStatus::kSuccess ? 0 : 1;
 }
@@ -137,7 +150,8 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
                   "default: all Table 2 allows for the object's primitive");
   cmd->add_option("--friction", a->friction, "Friction coefficient mu")->capture_default_str();
   cmd->add_option("--cone-edges", a->cone_edges, "Friction cone edges m")->capture_default_str();
-  cmd->add_option("--time-limit-ms", a->time_limit_ms, "Wall-time budget [ms], 0 = none")
+  cmd->add_option("--time-limit-ms", a->time_limit_ms,
+                  "Wall-time budget of the whole query (loading, fitting, planning) [ms], 0 = none")
       ->capture_default_str();
   cmd->add_option("--max-evaluations", a->max_evaluations,
                   "Budget of quality evaluations, 0 = none")
@@ -148,7 +162,6 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
       "K: the K best accepted grasps, diverse (\"grasps\" in the JSON, best first)");
   cmd->add_flag("--table", a->table,
                 "The object rests on the plane z = min z of the mesh; the hand stays above it");
-  cmd->add_option("--out", a->out, "Write the JSON here (atomically) instead of stdout");
   cmd->add_option("--html", a->html, "Also write a self-contained viewer page here");
   cmd->add_option("--stages", a->stages,
                   "optimize: local improvers after the sampler, a comma list of nlopt (BOBYQA "
@@ -163,16 +176,15 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
       ->capture_default_str();
   cmd->add_option("--j-threshold", a->j_threshold, "random: J below this is too marginal")
       ->capture_default_str();
-  cmd->add_flag("--quiet,-q", a->quiet, "No progress lines on stderr (shown only on a terminal)");
-  cmd->footer(kPlanFooter);
+  AddCommonOptions(cmd, &a->common, kPlanFooter, kPlanExample);
   cmd->callback([a, code, num_grasps]() {
     a->num_grasps_given = num_grasps->count() > 0;
     try {
-      Progress(a->quiet,
+      Progress(a->common.quiet,
                "planning " + a->object + " with " + a->hand + " (" + a->planner + " planner)...");
       RunPlan(*a, code);
-      Progress(a->quiet, std::string("plan ") + (code->value == 0 ? "found" : "not found") +
-                             (a->out.empty() ? "" : ", wrote " + a->out));
+      Progress(a->common.quiet, std::string("plan ") + (code->value == 0 ? "found" : "not found") +
+                                    (a->common.out.empty() ? "" : ", wrote " + a->common.out));
     } catch (const std::invalid_argument& e) {
       throw UsageError(WithFlagNames(e.what()));
     }

@@ -116,7 +116,12 @@ nlohmann::json PlanToJson(const planning::PlanRequest& request,
       j["grasps"].push_back(PlannedGraspToJson(g, *request.hand));
     }
   }
-  j["stats"] = {{"time_ms", JsonNumber(result.stats.time_ms)},
+  // time_ms is the whole query, the time limit's scope: load + fit + plan.
+  const planning::PlanStats& st = result.stats;
+  j["stats"] = {{"time_ms", JsonNumber(st.load_ms + st.fit_ms + st.time_ms)},
+                {"load_ms", JsonNumber(st.load_ms)},
+                {"fit_ms", JsonNumber(st.fit_ms)},
+                {"plan_ms", JsonNumber(st.time_ms)},
                 {"quality_evaluations", result.stats.quality_evaluations},
                 {"solver_iterations", result.stats.solver_iterations},
                 {"seeds_tried", result.stats.seeds_tried}};

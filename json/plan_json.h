@@ -36,7 +36,8 @@ nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
 
 /// @brief The whole contract §7 document of a plan: status, message, object (source, center,
 /// torque_scale, the request's virtual primitive with its fit score), hand, planner, settings
-/// (PlanSettingsToJson), grasp (null when none), stats.
+/// (PlanSettingsToJson), grasp (null when none), stats (time_ms = load_ms + fit_ms + plan_ms,
+/// the scope of the time limit; quality_evaluations, solver_iterations, seeds_tried).
 /// With a grasp set (request.num_grasps > 1, or `grasp_set` true) also "grasps": every grasp of
 /// the set, best first ("grasp" is its first, null when empty), and settings num_grasps,
 /// diversity_min_position_m, diversity_min_angle_deg.

@@ -33,6 +33,7 @@ bool Budget::IsValid(std::string* error) const {
     return fail("time_limit_ms: must be >= 0 (0 = no limit)");
   }
   if (max_evaluations < 0) return fail("max_evaluations: must be >= 0 (0 = no limit)");
+  if (!(spent_ms >= 0 && std::isfinite(spent_ms))) return fail("spent_ms: must be finite and >= 0");
   return true;
 }
 

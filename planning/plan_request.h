@@ -22,11 +22,16 @@ namespace trigrasp::planning {
 
 /// How much work a plan may do. The planners stop starting new work once either is used up.
 struct Budget {
-  /// Wall-clock budget [ms], 0 = no limit.
+  /// Wall-clock budget of the whole query [ms], 0 = no limit: what the caller already spent on it
+  /// (spent_ms) counts, so a command given 300 ms is done in about 300 ms.
   double time_limit_ms = 0;
+  /// Wall time the caller already spent on this query before Plan() (loading the object and the
+  /// hand, fitting the virtual primitive) [ms]. Plan() gives the planner what remains of
+  /// time_limit_ms; the planners called directly ignore it.
+  double spent_ms = 0;
   /// Budget of quality evaluations (ray-shooting calls, whichever stage makes them), 0 = no limit.
   long max_evaluations = 0;
-  /// Checks both fields; on failure writes "field: problem" into *error.
+  /// Checks every field; on failure writes "field: problem" into *error.
   bool IsValid(std::string* error) const;
 };
 

@@ -62,7 +62,11 @@ std::string_view PlanStatusName(PlanStatus status);
 
 /// Counters of one plan (contract §7 `stats`).
 struct PlanStats {
-  double time_ms = 0;            ///< Wall time of the plan.
+  double time_ms = 0;  ///< Wall time of the plan (the planner's search).
+  /// Wall time of loading the object and the hand [ms]: set by the caller that loaded them (the
+  /// command line, the Python module), 0 otherwise. The JSON's `time_ms` is load + fit + plan.
+  double load_ms = 0;
+  double fit_ms = 0;  ///< Wall time of fitting the virtual primitive [ms], set like load_ms.
   long quality_evaluations = 0;  ///< Force-closure / J evaluations (ray-shooting calls).
   long solver_iterations = 0;    ///< IK / optimiser iterations.
   int seeds_tried = 0;           ///< Fresh starts (random samples or optimiser seeds).

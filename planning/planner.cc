@@ -1,5 +1,7 @@
 #include "planning/planner.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -31,7 +33,9 @@ PlannerKind PlannerKindFromName(std::string_view name) {
   return *kind;
 }
 
-PlanResult Plan(const PlanRequest& request, const PlannerOptions& options) {
+namespace {
+
+PlanResult Dispatch(const PlanRequest& request, const PlannerOptions& options) {
   switch (options.planner) {
     case PlannerKind::kRandom:
       return PlanRandom(request, options.random);
@@ -39,6 +43,38 @@ PlanResult Plan(const PlanRequest& request, const PlannerOptions& options) {
       return PlanOptimize(request, options.optimize).plan;
   }
   throw std::invalid_argument("planner: not a PlannerKind");
+}
+
+std::string Ms(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.0f ms", ms);
+  return buf;
+}
+
+}  // namespace
+
+PlanResult Plan(const PlanRequest& request, const PlannerOptions& options) {
+  const Budget& budget = request.budget;
+  std::string error;
+  if (!budget.IsValid(&error)) throw std::invalid_argument(error);
+  PlanResult result;
+  if (budget.time_limit_ms > 0 && budget.spent_ms > 0) {
+    // The planner gets what is left (at least 1 us: it still validates and answers time_limit).
+    PlanRequest rest = request;
+    rest.budget.time_limit_ms = std::max(budget.time_limit_ms - budget.spent_ms, 1e-3);
+    rest.budget.spent_ms = 0;
+    result = Dispatch(rest, options);
+  } else {
+    result = Dispatch(request, options);
+  }
+  if (result.status == PlanStatus::kTimeLimit) {
+    result.message =
+        "the time limit of " + Ms(budget.time_limit_ms) + " ran out before any grasp was accepted";
+    if (budget.spent_ms > 0) {
+      result.message += " (loading and fitting took " + Ms(budget.spent_ms) + " of it)";
+    }
+  }
+  return result;
 }
 
 }  // namespace trigrasp::planning

@@ -38,7 +38,9 @@ struct PlannerOptions {
 };
 
 /// @brief Plans `request` with `options.planner`: PlanRandom(request, options.random) or
-/// PlanOptimize(request, options.optimize).plan.
+/// PlanOptimize(request, options.optimize).plan, given what remains of the time limit after
+/// request.budget.spent_ms. A time-limited result says how long the limit was and how much of it
+/// loading and fitting took.
 /// @throws std::invalid_argument naming the field when the request (PlanRequest::IsValid) or the
 ///   chosen planner's options are invalid.
 PlanResult Plan(const PlanRequest& request, const PlannerOptions& options = {});

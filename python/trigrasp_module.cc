@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -205,6 +206,12 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
   options.random.j_threshold = j_threshold;
   options.optimize.stages = planning::ParseStages(stages);
   const std::vector<taxonomy::GraspType> types = GraspTypesFrom(grasp_type);
+  // The time limit covers the whole call: loading and fitting count against it.
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
   meshes::ObjectModel object = ObjectFrom(object_arg);
   std::string hand_name;
   std::optional<kinematics::HandModel> hand;
@@ -216,7 +223,9 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
     hand.emplace(kinematics::LoadHand(hand_name));
   }
   auto plan = std::make_shared<Plan>(std::move(object), std::move(*hand));
+  const double load_ms = ms_since(start);
   planning::PlanRequest request = planning::MakePlanRequest(plan->object, plan->hand, types);
+  const double fit_ms = ms_since(start) - load_ms;
   request.quality.friction = friction;
   request.quality.cone_edges = cone_edges;
   request.acceptance.table = table;
@@ -224,10 +233,13 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
   request.budget.max_evaluations = max_evaluations;
   request.seed = seed;
   if (!num_grasps.is_none()) request.num_grasps = num_grasps.cast<int>();
+  request.budget.spent_ms = load_ms + fit_ms;
   {
     py::gil_scoped_release release;  // planning is pure C++; let other Python threads run
     plan->result = planning::Plan(request, options);
   }
+  plan->result.stats.load_ms = load_ms;
+  plan->result.stats.fit_ms = fit_ms;
   plan->j = trigrasp::json::PlanToJson(request, options, plan->result, hand_name,
                                        /*grasp_set=*/!num_grasps.is_none());
   return plan;
@@ -487,9 +499,10 @@ PYBIND11_MODULE(trigrasp, m) {
       "or a source string; hand: a Hand or a name/path; grasp_type: None (all the taxonomy\n"
       "allows), a name, a comma list or a list of names. trials/rounds/perturbation/j_threshold\n"
       "configure planner='random'; stages (\"nlopt,ipopt\", \"nlopt\", \"ipopt\" or \"none\")\n"
-      "the optimiser's local improvers. 0 for time_limit_ms / max_evaluations = the planner's\n"
-      "default / no limit. num_grasps=K: the K best diverse grasps (Plan.grasps, best first;\n"
-      "`trigrasp plan --num-grasps K`).");
+      "the optimiser's local improvers. time_limit_ms covers the whole call (loading the object\n"
+      "and hand given as strings, fitting, planning; stats has load_ms, fit_ms, plan_ms);\n"
+      "0 for time_limit_ms / max_evaluations = the planner default / no limit. num_grasps=K: the\n"
+      "K best diverse grasps (Plan.grasps, best first; `trigrasp plan --num-grasps K`).");
 
   AddDatasetBindings(m);
 

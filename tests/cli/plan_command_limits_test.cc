@@ -7,12 +7,13 @@
 //   or "unreachable";
 // - a 2-million-triangle mesh plans within this machine's memory and its size is reported;
 // - --time-limit-ms and --max-evaluations bound the search;
-// - the same inputs and seed give byte-identical JSON (except stats.time_ms, which measures the
-//   run itself), also when the process is pinned to one CPU.
+// - the same inputs and seed give byte-identical JSON (except the wall times in stats, which
+//   measure the run itself), also when the process is pinned to one CPU.
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -170,8 +171,9 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   // Every corner of the file is shared by the neighbouring facets bit-identically: the STL
   // reader joins them into lon * (lat - 1) + 2 vertices.
   EXPECT_EQ(stats.at("vertices").get<int64_t>(), int64_t{kLon} * kLon + 2);
-  // The plan, with a time limit: a contract §7 answer about this ball.
-  const RunResult r = RunTrigrasp(dir, "plan " + (dir / "ball.stl") + " --time-limit-ms 5000");
+  // The plan, with a budget of evaluations (a time limit would also cover loading and fitting,
+  // which alone take tens of seconds for this mesh): a contract §7 answer about this ball.
+  const RunResult r = RunTrigrasp(dir, "plan " + (dir / "ball.stl") + " --max-evaluations 300");
   const json j = ParsePlan(r);
   ExpectExitMatchesStatus(r, j);
   const std::string status = j.value("status", "");
@@ -187,8 +189,8 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   EXPECT_EQ(object.at("primitive").at("primitive"), "sphere") << object.dump();
   EXPECT_NEAR(object.at("primitive").at("dimensions").at("radius").get<double>(), 0.04, 4e-4);
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-  // A 4 cm ball is well within the hand's span: 5 s of planning find a grasp (the sanitizer
-  // builds, ~10x slower, may run out of time, which the status check above admits).
+  // A 4 cm ball is well within the hand's span: 300 evaluations find a grasp (the sanitizer
+  // builds plan a coarser ball, whose answer the status check above admits).
   EXPECT_EQ(status, "success") << j.value("message", "");
 #endif
   if (status == "success") {
@@ -211,20 +213,34 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
   EXPECT_LT(peak_gb, 4.0);
 }
 
-TEST(PlanLimits, TimeLimitIsHonouredWithinTenPercent) {
+// The limit covers the whole query: loading and fitting count against it, so the planner gets
+// what remains, and stats reports the split (time_ms = load_ms + fit_ms + plan_ms). The orange
+// scan takes tens of milliseconds to load and fit, a good part of 150 ms.
+TEST(PlanLimits, TimeLimitCoversLoadingFittingAndPlanningWithinTenPercent) {
   ScratchDir dir("plan_time");
-  const std::string object =
-      std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/" + "006_mustard_bottle.obj";
-  for (const int limit_ms : {200, 800}) {
-    SCOPED_TRACE(limit_ms);
-    // An unreachable evaluation budget, so the clock is what stops the search.
-    const RunResult r = RunTrigrasp(
-        dir, "plan " + object + " --time-limit-ms " + std::to_string(limit_ms) + " --seed 5");
-    const json j = ParsePlan(r);
-    ExpectExitMatchesStatus(r, j);
-    const double time_ms = j.at("stats").at("time_ms").get<double>();
-    EXPECT_LE(time_ms, 1.1 * limit_ms) << r.out;
-    EXPECT_LT(r.wall_s, 1.1 * limit_ms / 1000.0 + kStartupAllowanceS);
+  for (const char* name : {"017_orange", "006_mustard_bottle"}) {
+    for (const int limit_ms : {150, 800}) {
+      SCOPED_TRACE(std::string(name) + " " + std::to_string(limit_ms));
+      // No evaluation budget, so the clock is what stops the search.
+      const RunResult r = RunTrigrasp(dir, std::string("plan ") + name + " --time-limit-ms " +
+                                               std::to_string(limit_ms) + " --seed 5");
+      const json j = ParsePlan(r);
+      ExpectExitMatchesStatus(r, j);
+      const json& stats = j.at("stats");
+      const double load_ms = stats.at("load_ms"), fit_ms = stats.at("fit_ms");
+      const double plan_ms = stats.at("plan_ms"), time_ms = stats.at("time_ms");
+      EXPECT_GT(load_ms, 0);
+      EXPECT_GT(fit_ms, 0);  // a scan, not an analytic primitive: fitting takes time
+      EXPECT_NEAR(time_ms, load_ms + fit_ms + plan_ms, 1e-9 * time_ms);
+      // The planner's share ends within 10 % of the limit after what loading and fitting left
+      // (under a sanitizer loading alone may exceed the limit: the planner then stops at once).
+      const double left_ms = std::max(0.0, limit_ms - load_ms - fit_ms);
+      EXPECT_LE(plan_ms, left_ms + 0.1 * limit_ms) << r.out;
+      if (left_ms > 0) {
+        EXPECT_LE(time_ms, 1.1 * limit_ms) << r.out;
+      }
+      EXPECT_LT(r.wall_s, std::max(1.1 * limit_ms, time_ms) / 1000.0 + kStartupAllowanceS);
+    }
   }
 }
 
@@ -243,10 +259,10 @@ TEST(PlanLimits, EvaluationLimitIsHonoured) {
   }
 }
 
-// The plan document without the one field that measures the run itself.
+// The plan document without the fields that measure the run itself (the wall times in stats).
 std::string WithoutTimeMs(const std::string& text) {
-  static const std::regex time_ms("\"time_ms\": [^,\\n}]*");
-  return std::regex_replace(text, time_ms, "\"time_ms\": 0");
+  static const std::regex wall_times("\"(time|load|fit|plan)_ms\": [^,\\n}]*");
+  return std::regex_replace(text, wall_times, "\"$1_ms\": 0");
 }
 
 TEST(PlanDeterminism, SameInputsAndSeedGiveIdenticalJson) {

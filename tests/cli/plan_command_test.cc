@@ -44,7 +44,8 @@ CommandRun Trigrasp(const std::string& args, const std::string& tag) {
 }
 
 nlohmann::json WithoutTime(nlohmann::json j) {
-  j["stats"].erase("time_ms");  // wall time is the only field that may differ between runs
+  // Wall times are the only fields that may differ between runs.
+  for (const char* ms : {"time_ms", "load_ms", "fit_ms", "plan_ms"}) j["stats"].erase(ms);
   return j;
 }
 

@@ -3,6 +3,7 @@
 # on shared models (scripts/tsan runs the concurrency tests under TSan).
 trigrasp_test(planning_plan_request_test SOURCES plan_request_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_planner_test SOURCES planner_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_plan_messages_test SOURCES plan_messages_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_acceptance_test SOURCES acceptance_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_grasp_set_test SOURCES grasp_set_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_grasp_set_plan_test SOURCES grasp_set_plan_test.cc DEPS trigrasp::planning)

@@ -19,9 +19,11 @@ def run_cli(*args, stdin=None):
 
 
 def without_timing(d):
-    """A plan document without stats.time_ms (the only field that differs between two runs)."""
+    """A plan document without the wall times in stats (the only fields that differ between two
+    runs)."""
     d = json.loads(json.dumps(d))
-    d["stats"].pop("time_ms")
+    for wall_time in ("time_ms", "load_ms", "fit_ms", "plan_ms"):
+        d["stats"].pop(wall_time)
     return d
 
 

@@ -4,6 +4,7 @@
 #include "json/viewer_page.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -252,6 +253,32 @@ std::vector<Eigen::Isometry3d> PlannedLinkPoses(const kinematics::HandModel& han
 
 namespace {
 
+// The hand in its open pose (every joint at 0, clamped into its limits) above the object, for a
+// plan without a grasp: the approach axis (+z of H) pointing down (-z of O), centred over the
+// object's centre, the lowest hull point 2 cm above the object's top.
+std::vector<Eigen::Isometry3d> OpenHandLinkPoses(const kinematics::HandModel& hand,
+                                                 const meshes::ObjectModel& object) {
+  const Eigen::VectorXd q =
+      Eigen::VectorXd::Zero(hand.num_dofs()).cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
+  X_OH.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  double lowest = 0;  // min over the hand of z in O, before the translation
+  for (int i = 0; i < hand.num_links(); ++i) {
+    const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
+    lowest = std::min(lowest, X_OL.translation().z());
+    const Eigen::Matrix3Xd& v = hand.link(i).hull.vertices;
+    for (Eigen::Index k = 0; k < v.cols(); ++k) lowest = std::min(lowest, (X_OL * v.col(k)).z());
+  }
+  X_OH.translation() = Eigen::Vector3d(object.center().x(), object.center().y(),
+                                       object.bounds().max().z() + 0.02 - lowest);
+  std::vector<Eigen::Isometry3d> poses;
+  poses.reserve(hand.num_links());
+  for (int i = 0; i < hand.num_links(); ++i) poses.push_back(X_OH * data.X_HL[i]);
+  return poses;
+}
+
 // Friction-cone drawing settings of a plan.
 struct Cones {
   double mu = 0.5;
@@ -261,6 +288,35 @@ struct Cones {
 
 // Hand link meshes already in the scene: (file, scale) -> index into hand.meshes.
 using MeshIndex = std::map<std::pair<std::string, std::vector<double>>, int>;
+
+// Each link's visual mesh at X_OL * X_LV (meshes shared between links with the same file and
+// scale, appended to *meshes_json); links named in `contact_links` are marked.
+json PosedLinks(const kinematics::HandModel& hand, const std::vector<Eigen::Isometry3d>& X_OL,
+                const std::vector<std::string>& contact_links, json* meshes_json,
+                MeshIndex* mesh_index) {
+  json links = json::array();
+  for (int i = 0; i < hand.num_links(); ++i) {
+    const kinematics::Link& link = hand.link(i);
+    if (link.visual_mesh.empty()) continue;
+    std::vector<double> scale(link.visual_scale.data(), link.visual_scale.data() + 3);
+    auto key = std::make_pair(link.visual_mesh, scale);
+    auto it = mesh_index->find(key);
+    if (it == mesh_index->end()) {
+      meshes::MeshLoadOptions load;
+      load.scale = 1.0;  // URDF meshes are in metres; the scale is applied per axis below.
+      meshes::TriangleMesh mesh = meshes::LoadMesh(link.visual_mesh, load);
+      it = mesh_index->emplace(key, static_cast<int>(meshes_json->size())).first;
+      meshes_json->push_back(MeshJson(mesh, link.visual_scale));
+    }
+    bool in_contact = false;
+    for (const std::string& name : contact_links) in_contact = in_contact || name == link.name;
+    links.push_back({{"name", link.name},
+                     {"mesh", it->second},
+                     {"pose", PoseJson(X_OL[i] * link.X_LV)},
+                     {"in_contact", in_contact}});
+  }
+  return links;
+}
 
 // One grasp as the page draws it: {"grasp_type", "quality", "contacts" (with cone edges),
 // "links" (posed link meshes, null without a hand)}. `where` names the grasp in messages; new
@@ -317,28 +373,7 @@ json DrawGrasp(const json& grasp, const std::string& where, const kinematics::Ha
   const json* joints = Find(grasp, "joints");
   const std::vector<Eigen::Isometry3d> X_OL =
       PlannedLinkPoses(*hand, X_OH, joints != nullptr ? *joints : json());
-  json links = json::array();
-  for (int i = 0; i < hand->num_links(); ++i) {
-    const kinematics::Link& link = hand->link(i);
-    if (link.visual_mesh.empty()) continue;
-    std::vector<double> scale(link.visual_scale.data(), link.visual_scale.data() + 3);
-    auto key = std::make_pair(link.visual_mesh, scale);
-    auto it = mesh_index->find(key);
-    if (it == mesh_index->end()) {
-      meshes::MeshLoadOptions load;
-      load.scale = 1.0;  // URDF meshes are in metres; the scale is applied per axis below.
-      meshes::TriangleMesh mesh = meshes::LoadMesh(link.visual_mesh, load);
-      it = mesh_index->emplace(key, static_cast<int>(meshes_json->size())).first;
-      meshes_json->push_back(MeshJson(mesh, link.visual_scale));
-    }
-    bool in_contact = false;
-    for (const std::string& name : contact_links) in_contact = in_contact || name == link.name;
-    links.push_back({{"name", link.name},
-                     {"mesh", it->second},
-                     {"pose", PoseJson(X_OL[i] * link.X_LV)},
-                     {"in_contact", in_contact}});
-  }
-  out["links"] = links;
+  out["links"] = PosedLinks(*hand, X_OL, contact_links, meshes_json, mesh_index);
   return out;
 }
 
@@ -351,6 +386,9 @@ nlohmann::json GraspSceneJson(const nlohmann::json& plan, const meshes::ObjectMo
   const json* status = Find(plan, "status");
   scene["status"] = status != nullptr && status->is_string() ? status->get<std::string>()
                                                              : std::string("unknown");
+  const json* message = Find(plan, "message");
+  scene["message"] =
+      message != nullptr && message->is_string() ? message->get<std::string>() : std::string();
   const json* settings = Find(plan, "settings");
   json no_settings = json::object();
   if (settings == nullptr) settings = &no_settings;
@@ -406,7 +444,15 @@ nlohmann::json GraspSceneJson(const nlohmann::json& plan, const meshes::ObjectMo
   scene["contacts"] = drawn["contacts"];
   scene["hand"] = nullptr;
   if (grasp != nullptr && hand != nullptr) {
-    scene["hand"] = {{"name", hand->name()}, {"meshes", meshes_json}, {"links", drawn["links"]}};
+    scene["hand"] = {{"name", hand->name()},
+                     {"pose", "planned"},
+                     {"meshes", meshes_json},
+                     {"links", drawn["links"]}};
+  } else if (hand != nullptr) {
+    // No grasp: the hand open above the object.
+    json links = PosedLinks(*hand, OpenHandLinkPoses(*hand, object), {}, &meshes_json, &mesh_index);
+    scene["hand"] = {
+        {"name", hand->name()}, {"pose", "open"}, {"meshes", meshes_json}, {"links", links}};
   }
   if (const json* set = Find(plan, "grasps");
       set != nullptr && set->is_array() && set->size() > 1) {

@@ -35,7 +35,10 @@ std::vector<Eigen::Isometry3d> PlannedLinkPoses(const kinematics::HandModel& han
                                                 const nlohmann::json& joints);
 
 /// @brief The scene the page draws, as JSON (object mesh, posed link meshes, contacts with
-/// their linearised cone edges f_j, primitive, status and quality), all in the object frame.
+/// their linearised cone edges f_j, primitive, status, message and quality), all in the object
+/// frame. The hand is drawn at the grasp (`hand.pose` "planned"), or, for a plan without a
+/// grasp, open (every joint at 0 within its limits) above the object, approaching along -z
+/// (`hand.pose` "open"), so the page of a failed plan still shows which hand it was.
 /// Meshes are base64 little-endian float32 positions / uint32 indices.
 /// @param[in] plan a plan JSON (contract §7); `grasp` may be null or absent (no grasp found).
 /// @param[in] object the object `plan.object.source` names.

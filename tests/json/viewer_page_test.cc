@@ -7,10 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -225,16 +228,54 @@ TEST_F(ViewerPageWriter, JointsThatContradictTheCouplingsAreRejected) {
   }
 }
 
-TEST_F(ViewerPageWriter, PlanWithoutGraspDrawsTheObjectOnly) {
-  json plan = {{"status", "no_force_closure"},
+// A plan without a grasp still shows its hand (open: every joint at 0, approaching along -z of O,
+// the lowest hull point 2 cm above the object's top, over its centre) and why it failed.
+TEST_F(ViewerPageWriter, PlanWithoutGraspDrawsTheOpenHandAboveTheObjectAndTheReason) {
+  const std::string why =
+      "force-closure contacts were found, but no placement of the hand on "
+      "them passed the acceptance check";
+  json plan = {{"status", "unreachable"},
+               {"message", why},
                {"object", {{"source", "box:0.06,0.05,0.16"}}},
                {"hand", "bh282"},
                {"grasp", nullptr}};
   json scene = GraspSceneJson(plan, object_, &hand_);
-  EXPECT_EQ(scene["status"], "no_force_closure");
-  EXPECT_TRUE(scene["hand"].is_null());
+  EXPECT_EQ(scene["status"], "unreachable");
+  EXPECT_EQ(scene["message"], why);
   EXPECT_TRUE(scene["contacts"].empty());
   EXPECT_EQ(scene["object"]["mesh"]["triangles"].get<int>(), object_.mesh().num_triangles());
+  ASSERT_TRUE(scene["hand"].is_object());
+  EXPECT_EQ(scene["hand"]["name"], "bh282");
+  EXPECT_EQ(scene["hand"]["pose"], "open");
+  // Link poses: one rigid X_OH = [Rx(pi), t] times FK at q = 0 (bh282's limits contain 0).
+  const std::vector<Eigen::Isometry3d> X_HL =
+      ReferenceLinkPoses(hand_, Eigen::VectorXd::Zero(hand_.num_joints()));
+  const Eigen::Matrix3d R_OH = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  std::optional<Eigen::Vector3d> t_OH;
+  double lowest = std::numeric_limits<double>::infinity();
+  int drawn = 0;
+  for (const json& l : scene["hand"]["links"]) {
+    const int i = hand_.LinkIndex(l["name"].get<std::string>());
+    ASSERT_GE(i, 0);
+    const Eigen::Isometry3d X_OL = Pose(l["pose"]) * hand_.link(i).X_LV.inverse();
+    EXPECT_LT((X_OL.linear() - R_OH * X_HL[i].linear()).norm(), 1e-12) << l["name"];
+    const Eigen::Vector3d t = X_OL.translation() - R_OH * X_HL[i].translation();
+    if (!t_OH) t_OH = t;
+    EXPECT_LT((t - *t_OH).norm(), 1e-12) << l["name"];  // the same wrist for every link
+    EXPECT_FALSE(l["in_contact"].get<bool>());
+    const Eigen::Matrix3Xd& v = hand_.link(i).hull.vertices;
+    for (Eigen::Index k = 0; k < v.cols(); ++k) lowest = std::min(lowest, (X_OL * v.col(k)).z());
+    ++drawn;
+  }
+  EXPECT_GE(drawn, 10);
+  ASSERT_TRUE(t_OH.has_value());
+  EXPECT_NEAR(t_OH->x(), object_.center().x(), 1e-12);
+  EXPECT_NEAR(t_OH->y(), object_.center().y(), 1e-12);
+  // Every link of bh282 has visual and collision geometry, so the drawn hulls hold the lowest
+  // point: 2 cm above the box's top (z = 0.08), to rounding.
+  EXPECT_NEAR(lowest, 0.08 + 0.02, 1e-9);
+  // Without a hand (a plan that names none): nothing to draw.
+  EXPECT_TRUE(GraspSceneJson(plan, object_, nullptr)["hand"].is_null());
 }
 
 TEST_F(ViewerPageWriter, PageEmbedsEverythingAndEscapesScriptText) {

@@ -140,10 +140,12 @@ function formatNumber(x, digits) {
 function fillPanel(scene, g) {
   const rows = [
     ['object', scene.object.source],
-    ['hand', scene.hand ? scene.hand.name : '—'],
+    ['hand', scene.hand ? scene.hand.name + (scene.hand.pose === 'open' ? ' (open, no grasp)' : '')
+                        : '—'],
     ['status', scene.status],
     ['grasp type', g.grasp_type || '—'],
   ];
+  if (scene.status !== 'success' && scene.message) rows.push(['reason', scene.message]);
   if (g.quality) {
     rows.push(['force closure', g.quality.force_closure ? 'yes' : 'no']);
     rows.push(['J', formatNumber(g.quality.J, 4)]);

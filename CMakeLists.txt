@@ -60,6 +60,7 @@ find_package(embree 3.13 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)  # SHA-256 of the hand files a plan records
 enable_language(C)  # FindHDF5 probes its C component with the C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)

@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "json/hand_record.h"
 #include "json/output.h"
 #include "json/physics_json.h"
 #include "kinematics/hand_model.h"
@@ -20,9 +21,8 @@ namespace trigrasp::cli {
 namespace {
 
 struct ValidateArgs {
-  bool quiet = false;
   std::string plan_path;
-  std::string out;
+  CommonArgs common;
   physics::ValidationOptions options;
 };
 
@@ -53,12 +53,18 @@ void RunValidate(const ValidateArgs& args, ExitCode* code) {
     throw UsageError(what + ": not valid JSON (" + e.what() + ")");
   }
   json::PlanForValidation parsed;
+  const std::string plan_dir =
+      args.plan_path == "-" ? "" : std::filesystem::path(args.plan_path).parent_path().string();
+  try {
+    parsed = json::ParsePlanForValidation(plan, what);  // its messages name the plan
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   kinematics::HandModel hand = [&] {
     try {
-      parsed = json::ParsePlanForValidation(plan, what);
-      return kinematics::LoadHand(parsed.hand);
+      return json::LoadPlanHand(plan, plan_dir);
     } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
+      throw UsageError(what + ": " + e.what());
     }
   }();
   Eigen::VectorXd joints;
@@ -80,7 +86,7 @@ void RunValidate(const ValidateArgs& args, ExitCode* code) {
   out["hand"] = parsed.hand;
   out["object"] = json::PhysicsObjectToJson(object);
   out["settings"] = json::ValidationOptionsToJson(args.options);
-  WriteOutput(args.out, json::Dump(out));
+  WriteOutput(args.common.out, json::Dump(out));
   code->value = result.held ? 0 : 1;
 }
 
@@ -94,7 +100,6 @@ void AddValidateCommand(CLI::App& app, ExitCode* code) {
       "free (100 g), 1 g pushes along +-x, +-y, +-z for 2 s each. Exit 0 held, 1 dropped.");
   cmd->add_option("plan", args->plan_path, "Plan JSON written by `trigrasp plan` (- = stdin)")
       ->required();
-  cmd->add_option("--out", args->out, "Write the JSON result here (atomically) instead of stdout");
   cmd->add_option("--friction", args->options.sliding_friction, "Sliding friction (0.6)");
   cmd->add_option("--torsional-friction", args->options.torsional_friction,
                   "Torsional friction, metres (0.02)");
@@ -105,16 +110,14 @@ void AddValidateCommand(CLI::App& app, ExitCode* code) {
   cmd->add_flag("--gravity", args->options.gravity,
                 "Gravity -z (object frame) on during every stage (default off: the pushes are "
                 "the load)");
-  cmd->footer(
-      "Example:\n"
-      "  trigrasp plan sphere:0.045 --out plan.json && trigrasp validate plan.json\n"
-      "prints {\"held\": true|false, \"failed_phase\": null|name, \"phases\": [...]}.");
-  cmd->add_flag("--quiet,-q", args->quiet,
-                "No progress lines on stderr (shown only on a terminal)");
+  AddCommonOptions(cmd, &args->common,
+                   "Prints {\"held\": true|false, \"failed_phase\": null|name, \"phases\": "
+                   "[...]}.\nExit codes: 0 held, 1 dropped, 2 bad input (one line on stderr).",
+                   "  trigrasp plan sphere:0.045 --out plan.json && trigrasp validate plan.json\n");
   cmd->callback([args, code] {
-    Progress(args->quiet, "replaying " + args->plan_path + " in MuJoCo (7 phases)...");
+    Progress(args->common.quiet, "replaying " + args->plan_path + " in MuJoCo (7 phases)...");
     RunValidate(*args, code);
-    Progress(args->quiet, code->value == 0 ? "held" : "dropped");
+    Progress(args->common.quiet, code->value == 0 ? "held" : "dropped");
   });
 }
 

@@ -4,6 +4,7 @@
 trigrasp_library(json
   SOURCES
     dataset_json.cc
+    hand_record.cc
     kinematics_json.cc
     meshes_json.cc
     output.cc
@@ -19,5 +20,7 @@ trigrasp_library(json
     trigrasp::physics
     trigrasp::planning
     trigrasp::quality
+  PRIVATE_DEPS
+    OpenSSL::Crypto
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.cmake)

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "json/hand_record.h"
 #include "json/meshes_json.h"
 #include "json/output.h"
 #include "json/quality_json.h"
@@ -102,7 +103,8 @@ nlohmann::json PlanToJson(const planning::PlanRequest& request,
                  {"center", Vec(object.center())},
                  {"torque_scale", JsonNumber(object.torque_scale())},
                  {"primitive", PlanPrimitiveToJson(request.virtual_primitive, request.fit_score)}};
-  j["hand"] = hand_source.empty() ? request.hand->name() : hand_source;
+  j["hand"] = PlanHandName(hand_source, *request.hand);
+  j["hand_files"] = HandFilesJson(*request.hand);
   j["planner"] = std::string(planning::PlannerKindName(options.planner));
   j["settings"] = PlanSettingsToJson(request, options);
   j["grasp"] =

@@ -35,14 +35,15 @@ nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,
                                   const planning::PlannerOptions& options);
 
 /// @brief The whole contract §7 document of a plan: status, message, object (source, center,
-/// torque_scale, the request's virtual primitive with its fit score), hand, planner, settings
+/// torque_scale, the request's virtual primitive with its fit score), hand (PlanHandName) and
+/// hand_files (HandFilesJson, json/hand_record.h), planner, settings
 /// (PlanSettingsToJson), grasp (null when none), stats (time_ms = load_ms + fit_ms + plan_ms,
 /// the scope of the time limit; quality_evaluations, solver_iterations, seeds_tried).
 /// With a grasp set (request.num_grasps > 1, or `grasp_set` true) also "grasps": every grasp of
 /// the set, best first ("grasp" is its first, null when empty), and settings num_grasps,
 /// diversity_min_position_m, diversity_min_angle_deg.
-/// @param[in] hand_source what `hand` says: the name or path the hand was loaded from (""
-///   = the hand's own name), so that `trigrasp validate` can load it again.
+/// @param[in] hand_source the name or path the hand was loaded from ("" = the hand's own name):
+///   a bundled name is kept, a path is made absolute, so the plan loads its hand anywhere.
 nlohmann::json PlanToJson(const planning::PlanRequest& request,
                           const planning::PlannerOptions& options,
                           const planning::PlanResult& result, const std::string& hand_source = "",

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "json/hand_record.h"
 #include "json/output.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_data.h"
@@ -511,10 +512,7 @@ std::string GraspPageHtml(const nlohmann::json& plan, const std::string& base_di
   }
   meshes::ObjectModel object = meshes::LoadObject(source);
   std::optional<kinematics::HandModel> hand;
-  if (const json* h = Find(plan, "hand")) {
-    if (!h->is_string()) throw std::invalid_argument("hand: expected a hand name or path");
-    hand.emplace(kinematics::LoadHand(h->get<std::string>()));
-  }
+  if (Find(plan, "hand") != nullptr) hand.emplace(LoadPlanHand(plan, base_dir));
   return GraspPageHtml(plan, object, hand ? &*hand : nullptr, options);
 }
 

@@ -203,6 +203,7 @@ void HandModelBuilder::LoadDescription(const std::string& path) {
   fs::path up(urdf);
   if (up.is_relative()) up = fs::path(path).parent_path() / up;
   m_.urdf_path_ = fs::absolute(up).lexically_normal().string();
+  m_.description_path_ = fs::absolute(path).lexically_normal().string();
   if (desc_.contains("mimic")) {
     mimic_mode_ = ReadString(desc_, "mimic", path);
     if (mimic_mode_ != "urdf" && mimic_mode_ != "independent") {

@@ -125,6 +125,8 @@ class HandModel {
   const std::string& name() const { return name_; }
   /// Absolute path of the URDF file the hand came from.
   const std::string& urdf_path() const { return urdf_path_; }
+  /// Absolute path of the description JSON file the hand came from.
+  const std::string& description_path() const { return description_path_; }
   /// Name of the URDF root link; the hand frame H is this link's frame.
   const std::string& root_link_name() const { return links_.front().name; }
 
@@ -182,6 +184,7 @@ class HandModel {
 
   std::string name_;
   std::string urdf_path_;
+  std::string description_path_;
   std::vector<Link> links_;
   std::vector<std::string> joint_names_;
   std::vector<std::string> dof_names_;

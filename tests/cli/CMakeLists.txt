@@ -17,6 +17,7 @@ target_compile_definitions(cli_validate_command_test PRIVATE
 trigrasp_cli_test(bad_input_test bad_input_test.cc)
 trigrasp_cli_test(write_output_test write_output_test.cc)
 trigrasp_cli_test(common_options_test common_options_test.cc)
+trigrasp_cli_test(hand_record_test hand_record_test.cc)
 
 # The README's C++ example, compiled and run: exit 0 = an accepted grasp.
 add_executable(cli_readme_example readme_example.cc)

@@ -80,6 +80,24 @@ endif()
 # Repository root on the include path: includes name the folder ("quality/ray_shooting.h").
 set(TRIGRASP_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Install layout: libraries, headers under include/trigrasp/<folder>/, the data folder
+# share/trigrasp/ (kinematics/hands/, meshes/data/), the package config in lib/cmake/trigrasp/.
+include(GNUInstallDirs)
+set(TRIGRASP_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/trigrasp)
+set(TRIGRASP_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/trigrasp)
+set(TRIGRASP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
+# The build tree's data folder: <build>/share/trigrasp links to the source tree's data, so
+# programs run from the build tree find it the way installed ones find theirs.
+set(TRIGRASP_BUILD_DATADIR ${CMAKE_BINARY_DIR}/share/trigrasp)
+foreach(data_dir kinematics/hands meshes/data)
+  get_filename_component(parent ${TRIGRASP_BUILD_DATADIR}/${data_dir} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${TRIGRASP_SOURCE_ROOT}/${data_dir} ${TRIGRASP_BUILD_DATADIR}/${data_dir}
+       SYMBOLIC)
+  install(DIRECTORY ${TRIGRASP_SOURCE_ROOT}/${data_dir}/
+          DESTINATION ${TRIGRASP_INSTALL_DATADIR}/${data_dir})
+endforeach()
+
 # trigrasp_library(NAME [INTERFACE] SOURCES ... DEPS ... PRIVATE_DEPS ...): one library per
 # folder, aliased trigrasp::NAME; INTERFACE for a header-only one.
 function(trigrasp_library name)
@@ -88,20 +106,25 @@ function(trigrasp_library name)
     add_library(trigrasp_${name} INTERFACE)
     add_library(trigrasp::${name} ALIAS trigrasp_${name})
     target_include_directories(trigrasp_${name} INTERFACE
-      $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}>)
+      $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}> $<INSTALL_INTERFACE:${TRIGRASP_INSTALL_INCLUDEDIR}>)
     target_compile_features(trigrasp_${name} INTERFACE cxx_std_17)
     target_link_libraries(trigrasp_${name} INTERFACE ${ARG_DEPS})
-    return()
+  else()
+    add_library(trigrasp_${name} ${ARG_SOURCES})
+    add_library(trigrasp::${name} ALIAS trigrasp_${name})
+    target_include_directories(trigrasp_${name} PUBLIC
+      $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}> $<INSTALL_INTERFACE:${TRIGRASP_INSTALL_INCLUDEDIR}>)
+    target_compile_features(trigrasp_${name} PUBLIC cxx_std_17)
+    target_link_libraries(trigrasp_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   endif()
-  add_library(trigrasp_${name} ${ARG_SOURCES})
-  add_library(trigrasp::${name} ALIAS trigrasp_${name})
-  target_include_directories(trigrasp_${name} PUBLIC
-    $<BUILD_INTERFACE:${TRIGRASP_SOURCE_ROOT}>)
-  target_compile_features(trigrasp_${name} PUBLIC cxx_std_17)
-  target_link_libraries(trigrasp_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
-  # Bundled data (hands, YCB objects) is found relative to the source tree.
-  target_compile_definitions(trigrasp_${name} PRIVATE
-    TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+  # Installed as trigrasp::NAME (trigrasp-targets.cmake), headers under include/trigrasp/NAME/.
+  set_target_properties(trigrasp_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS trigrasp_${name} EXPORT trigrasp-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${TRIGRASP_INSTALL_INCLUDEDIR}/${name}
+          FILES_MATCHING PATTERN "*.h"
+          PATTERN "data" EXCLUDE PATTERN "hands" EXCLUDE PATTERN "doc" EXCLUDE
+          PATTERN "viewer" EXCLUDE)
 endfunction()
 
 # Library folders in dependency order: math; quality, meshes -> kinematics -> taxonomy -> opt ->
@@ -113,6 +136,19 @@ endforeach()
 if(TRIGRASP_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# The package config: find_package(trigrasp) in another project gives trigrasp::<library>.
+include(CMakePackageConfigHelpers)
+install(EXPORT trigrasp-targets NAMESPACE trigrasp:: DESTINATION ${TRIGRASP_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/trigrasp-config.cmake.in
+  ${CMAKE_BINARY_DIR}/cmake/trigrasp-config.cmake
+  INSTALL_DESTINATION ${TRIGRASP_INSTALL_CMAKEDIR}
+  PATH_VARS TRIGRASP_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/trigrasp-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cmake/trigrasp-config.cmake
+              ${CMAKE_BINARY_DIR}/cmake/trigrasp-config-version.cmake
+        DESTINATION ${TRIGRASP_INSTALL_CMAKEDIR})
 
 if(TRIGRASP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -6,3 +6,4 @@ target_include_directories(trigrasp PRIVATE ${TRIGRASP_SOURCE_ROOT})
 target_link_libraries(trigrasp PRIVATE trigrasp::dataset trigrasp::json trigrasp::physics
                       trigrasp::planning
                       CLI11::CLI11)
+install(TARGETS trigrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "kinematics/internal/convex_hull.h"
+#include "meshes/data_directory.h"
 #include "meshes/triangle_mesh.h"
 
 namespace trigrasp::kinematics {
@@ -650,8 +651,8 @@ std::vector<std::string> BundledHandNames() { return {"barrett8", "bh282", "bh28
 HandModel LoadHand(const std::string& name_or_path) {
   for (const auto& name : BundledHandNames()) {
     if (name == name_or_path) {
-      return HandModel::FromDescriptionFile(std::string(TRIGRASP_SOURCE_DIR) +
-                                            "/kinematics/hands/" + name + ".json");
+      return HandModel::FromDescriptionFile(meshes::DataDirectory() + "/kinematics/hands/" + name +
+                                            ".json");
     }
   }
   if (!std::filesystem::exists(name_or_path)) {

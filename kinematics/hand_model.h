@@ -203,7 +203,7 @@ class HandModel {
 std::vector<std::string> BundledHandNames();
 
 /// Loads a bundled hand by name (`barrett8`, `bh282`, `bh280`) or a hand description JSON by path.
-/// Bundled descriptions live in kinematics/hands/*.json of the source tree.
+/// Bundled descriptions are kinematics/hands/*.json of the data folder (meshes/data_directory.h).
 /// @throws std::invalid_argument naming the hand or file.
 HandModel LoadHand(const std::string& name_or_path);
 

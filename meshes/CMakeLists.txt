@@ -3,6 +3,7 @@ trigrasp_library(meshes
   SOURCES
     triangle_mesh.cc
     mesh_io.cc
+    data_directory.cc
     mesh_analysis.cc
     primitives.cc
     ray_cast.cc
@@ -25,4 +26,8 @@ trigrasp_library(meshes
     Qhull::qhullcpp
     Qhull::qhull_r
     Threads::Threads
+    ${CMAKE_DL_LIBS}
 )
+# The installed data folder, the last place DataDirectory() looks (meshes/data_directory.h).
+target_compile_definitions(trigrasp_meshes PRIVATE
+  TRIGRASP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/trigrasp")

@@ -9,12 +9,9 @@
 #include <thread>
 #include <utility>
 
+#include "meshes/data_directory.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/procedural.h"
-
-#ifndef TRIGRASP_SOURCE_DIR
-#error "TRIGRASP_SOURCE_DIR must be defined by the build"
-#endif
 
 namespace trigrasp::meshes {
 
@@ -173,7 +170,7 @@ SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ) co
   return impl_->field->SignedDistance(p_OQ);
 }
 
-std::string BundledYcbFolder() { return std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb"; }
+std::string BundledYcbFolder() { return DataDirectory() + "/meshes/data/ycb"; }
 
 namespace {
 

@@ -91,7 +91,8 @@ class ObjectModel {
 ///   with a primitive spec or procedural name.
 ObjectModel LoadObject(const std::string& path_or_spec, const MeshLoadOptions& options = {});
 
-/// Folder of the bundled YCB scans (meshes/data/ycb in the source tree).
+/// Folder of the bundled YCB scans: meshes/data/ycb of the data folder (meshes/data_directory.h).
+/// @throws std::invalid_argument when the data folder is not found.
 std::string BundledYcbFolder();
 
 }  // namespace trigrasp::meshes

@@ -14,3 +14,10 @@ set_target_properties(trigrasp_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(trigrasp_python PRIVATE ${TRIGRASP_SOURCE_ROOT})
 target_link_libraries(trigrasp_python PRIVATE trigrasp::dataset trigrasp::json trigrasp::planning)
+
+# Installed into a site-packages style folder under the prefix: with the default
+# (lib/pythonX.Y/dist-packages) Debian's python3 finds it under /usr/local without PYTHONPATH.
+set(TRIGRASP_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE STRING "Where `cmake --install` puts the Python module (relative to the prefix)")
+install(TARGETS trigrasp_python LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR})

@@ -11,7 +11,7 @@ function(trigrasp_test name)
 endfunction()
 
 # Mirrors the library folders.
-foreach(dir math quality meshes kinematics taxonomy opt planning dataset physics json cli python fuzz
+foreach(dir math quality meshes kinematics taxonomy opt planning dataset physics json cli python install fuzz
         slurm)
   add_subdirectory(${dir})
 endforeach()

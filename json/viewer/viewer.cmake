@@ -32,3 +32,7 @@ else()
   set(TRIGRASP_VIEWER_BUNDLED OFF)
 endif()
 target_sources(trigrasp_json PRIVATE ${TRIGRASP_VIEWER_ASSETS})
+# The bundle itself goes into the data folder too (the page writer has it compiled in).
+if(TRIGRASP_VIEWER_BUNDLED)
+  install(FILES ${CMAKE_BINARY_DIR}/viewer/viewer.js DESTINATION ${TRIGRASP_INSTALL_DATADIR}/viewer)
+endif()

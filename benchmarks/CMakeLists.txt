@@ -7,6 +7,8 @@ function(trigrasp_benchmark name)
   target_compile_definitions(${name} PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
 endfunction()
 
+add_subdirectory(record)
+
 # Mirrors the library folders; planner/ holds the scaling benchmarks.
 foreach(dir quality meshes kinematics taxonomy planning planner dataset)
   add_subdirectory(${dir})

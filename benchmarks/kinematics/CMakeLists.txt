@@ -1,2 +1,2 @@
 trigrasp_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc
-  DEPS trigrasp::kinematics trigrasp::meshes benchmark::benchmark_main)
+  DEPS trigrasp::kinematics trigrasp::meshes trigrasp_benchmark_main)

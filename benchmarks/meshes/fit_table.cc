@@ -1,6 +1,8 @@
-// Prints the README table: every bundled YCB scan, its class in meshes/data/SOURCES.md, the
-// fitted virtual primitive and every candidate's fit_score.
-// Run: build/benchmarks/meshes/meshes_fit_table   (no arguments; also accepts object names)
+// The fit table: every bundled YCB scan, its class in meshes/data/SOURCES.md, the fitted virtual
+// primitive and every candidate's fit_score (the same result as `trigrasp fit NAME`).
+// Run: build/benchmarks/meshes/meshes_fit_table [--record FILE.md] [NAME ...]
+//   prints the Markdown table, or with --record writes it with how it was made (the recorded
+//   one is benchmarks/results/fit_table.md).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,10 +12,23 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/record/record.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
 
 using trigrasp::meshes::FitResult;
+
+namespace {
+
+// printf into a string.
+template <typename... Args>
+void Append(std::string* out, const char* fmt, Args... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  *out += buf;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -27,14 +42,24 @@ int main(int argc, char** argv) {
     if (std::regex_search(line, s, row)) classes[s[1]] = s[2];
   }
   std::vector<std::string> names;
-  for (int i = 1; i < argc; ++i) names.push_back(argv[i]);
+  std::string record;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--record" && i + 1 < argc) {
+      record = argv[++i];
+    } else {
+      names.push_back(argv[i]);
+    }
+  }
   if (names.empty()) {
     for (const auto& e : fs::directory_iterator(m::BundledYcbFolder()))
       if (e.path().extension() == ".obj") names.push_back(e.path().stem().string());
     std::sort(names.begin(), names.end());
   }
-  std::printf("| object | SOURCES.md class | fitted | dimensions (m) | fit_score | box | sphere | cylinder | cone |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::string table;
+  Append(&table,
+         "| object | SOURCES.md class | fitted | dimensions (m) | fit_score | box | sphere | "
+         "cylinder | cone |\n");
+  Append(&table, "|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& name : names) {
     const m::ObjectModel o = m::LoadObject(name);
     const FitResult r = m::FitPrimitive(o);
@@ -51,11 +76,25 @@ int main(int argc, char** argv) {
       dims += (dims.empty() ? "" : ", ") + std::string(buf);
       pos = comma + 1;
     }
-    std::printf("| %s | %s | **%s** | %s | %.3f |", name.c_str(),
-                classes.count(name) ? classes[name].c_str() : "-",
-                m::PrimitiveName(r.best.shape).c_str(), dims.c_str(), r.fit_score);
-    for (const auto& c : r.candidates) std::printf(" %.3f |", c.fit_score);
-    std::printf("\n");
+    Append(&table, "| %s | %s | **%s** | %s | %.3f |", name.c_str(),
+           classes.count(name) ? classes[name].c_str() : "-",
+           m::PrimitiveName(r.best.shape).c_str(), dims.c_str(), r.fit_score);
+    for (const auto& c : r.candidates) Append(&table, " %.3f |", c.fit_score);
+    Append(&table, "\n");
   }
+  if (record.empty()) {
+    std::fputs(table.c_str(), stdout);
+    return 0;
+  }
+  trigrasp::benchmarks::WriteRecord(
+      record,
+      trigrasp::benchmarks::RecordHeader("Virtual-primitive fit of every bundled YCB scan", argc,
+                                         argv) +
+          "Dimensions: box size x, y, z; sphere radius; cylinder radius, height; cone bottom "
+          "radius, top radius, height. fit_score = (V_hull / V_primitive) exp(-rms / rho_P); the "
+          "simplest class (sphere < cylinder < box < cone) within 0.03 of the best is chosen, a "
+          "frustum only when it tapers by >= 20 %. Columns box ... cone: each candidate's "
+          "fit_score.\n\n" +
+          table);
   return 0;
 }

@@ -1,2 +1,2 @@
 trigrasp_benchmark(quality_benchmark SOURCES quality_benchmark.cc
-  DEPS trigrasp::quality benchmark::benchmark_main)
+  DEPS trigrasp::quality trigrasp_benchmark_main)

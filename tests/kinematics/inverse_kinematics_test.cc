@@ -77,7 +77,7 @@ RoundTripStats RoundTrips(const std::string& hand, const std::vector<PadId>& pad
   return stats;
 }
 
-// >= 99 % of round trips recover the pads to < 0.1 mm (issue 4). 300 trials per case keep the
+// >= 99 % of round trips recover the pads to < 0.1 mm. 300 trials per case keep the
 // test ~1 s; one failure in 100 is allowed by the requirement.
 TEST(InverseKinematics, RoundTripBarrett8ThreeTips) {
   const auto s =

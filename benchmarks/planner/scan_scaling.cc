@@ -293,7 +293,7 @@ Whole MeasureCli(const std::string& cli, const std::string& object, int repetiti
     plan_s.push_back(plan.wall_s);
     w.plan_mb = std::max(w.plan_mb, plan.peak_mb);
     const nlohmann::json j = nlohmann::json::parse(plan.out);
-    plan_ms.push_back(j.at("stats").at("time_ms").get<double>());
+    plan_ms.push_back(j.at("stats").at("plan_ms").get<double>());
     w.status = j.value("status", "");
   }
   w.info_s = Median(info_s);
@@ -405,7 +405,7 @@ int RunScanScaling(int argc, char** argv) {
         "(frame, ray caster, distance field); fit = `FitPrimitive`; object MB = resident growth "
         "during `FromMesh`. Whole process: `trigrasp info FILE` and `trigrasp plan FILE --seed 1`, "
         "median wall time and largest peak RSS (`wait4`) of "
-     << o.repetitions << " runs; planning = the plan's `stats.time_ms` (median).\n\n"
+     << o.repetitions << " runs; planning = the plan's `stats.plan_ms` (median).\n\n"
      << "| triangles | vertices | read ms | analysis ms | object ms | fit ms | object MB (B/tri) "
         "| `info` s | `info` peak MB | `plan` s | `plan` peak MB (B/tri) | planning ms | status |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -438,7 +438,7 @@ int RunScanScaling(int argc, char** argv) {
     md << "\nBundled YCB scans (16,384 triangles each): whole-process `trigrasp plan NAME --seed "
           "1` (median wall time of "
        << o.repetitions
-       << " runs, its planning `stats.time_ms`) and the in-process read (with analysis, as "
+       << " runs, its planning `stats.plan_ms`) and the in-process read (with analysis, as "
           "`LoadObject` does), object and fit medians. Fixed part of every run: process start "
           "(`trigrasp --help`) "
        << Fmt("%.3f", Median(start_s)) << " s, `LoadHand(\"barrett8\")` "
@@ -460,7 +460,7 @@ int RunScanScaling(int argc, char** argv) {
         const ProcessRun r = Run({o.cli, "plan", path, "--seed", "1", "--quiet"}, o.work);
         plan_s.push_back(r.wall_s);
         const nlohmann::json j = nlohmann::json::parse(r.out);
-        plan_ms.push_back(j.at("stats").at("time_ms").get<double>());
+        plan_ms.push_back(j.at("stats").at("plan_ms").get<double>());
         status = j.value("status", "");
       }
       walls.push_back(Median(plan_s));

@@ -1,6 +1,11 @@
 # trigrasp::kinematics — URDF hands, forward/inverse kinematics, link collision geometry.
 set(TRIGRASP_KINEMATICS_SOURCES
   hand_model.cc
+  hand_geometry.cc
+  internal/hand_builder.cc
+  internal/hand_description.cc
+  internal/hand_fingers.cc
+  internal/hand_preshapes.cc
   forward_kinematics.cc
   inverse_kinematics.cc
   hand_collision.cc

@@ -20,7 +20,8 @@ void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* d
                                 ", expected " + std::to_string(nd));
   }
   if (data->num_dofs != nd || static_cast<int>(data->X_HL.size()) != model.num_links() ||
-      static_cast<int>(data->joint_values.size()) != model.num_joints()) {
+      static_cast<int>(data->joint_values.size()) != model.num_joints() ||
+      static_cast<int>(data->pads.size()) != model.num_pads()) {
     throw std::invalid_argument("ForwardKinematics: data was sized for another hand");
   }
   data->q = q;
@@ -52,8 +53,8 @@ void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* d
     }
   }
   // Pads.
-  for (int p = 0; p < kNumPads; ++p) {
-    const Pad& pad = model.pad(static_cast<PadId>(p));
+  for (int p = 0; p < model.num_pads(); ++p) {
+    const Pad& pad = model.pad(p);
     PadKinematics& k = data->pads[p];
     const Eigen::Isometry3d& X = data->X_HL[pad.link];
     k.p_HP = X * pad.p_LP;
@@ -84,7 +85,8 @@ HandData::HandData(const HandModel& model)
       joint_values(model.num_joints(), 0.0),
       X_HL(model.num_links(), Eigen::Isometry3d::Identity()),
       axis_H(model.num_joints(), Eigen::Vector3d::UnitZ()),
-      origin_H(model.num_joints(), Eigen::Vector3d::Zero()) {
+      origin_H(model.num_joints(), Eigen::Vector3d::Zero()),
+      pads(model.num_pads()) {
   for (auto& p : pads) {
     p.Jp_q.setZero(3, model.num_dofs());
     p.Jn_q.setZero(3, model.num_dofs());

@@ -248,10 +248,11 @@ SelfCollisionChecker::SelfCollisionChecker(const HandModel& model, bool include_
       if (fingers || palm) impl_->pairs.emplace_back(a, b);
     }
   }
-  // Drop pairs that overlap in the home pose q = 0 (attached parts, such as a knuckle and the
-  // palm it sits in): they would always report contact (the usual "default collision" filter).
+  // Drop pairs that overlap in the reference pose (q = 0 clamped to the limits; attached parts,
+  // such as a knuckle and the palm it sits in): they would always report contact (the usual
+  // "default collision" filter).
   HandData home(model);
-  ForwardKinematics(model, Eigen::VectorXd::Zero(model.num_dofs()), &home, FkLevel::kPoses);
+  ForwardKinematics(model, model.q_reference(), &home, FkLevel::kPoses);
   std::vector<LinkDistance> d;
   const double saved = impl_->cutoff;
   impl_->cutoff = std::numeric_limits<double>::infinity();

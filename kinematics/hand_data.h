@@ -21,7 +21,8 @@ struct PadKinematics {
 /// Per-query data sized from a HandModel (one per thread). ForwardKinematics fills it; no member
 /// is reallocated after construction.
 struct HandData {
-  /// Sizes every buffer for `model` (num_links poses, num_joints values, num_dofs Jacobians).
+  /// Sizes every buffer for `model` (num_links poses, num_joints values, num_pads pads with
+  /// num_dofs Jacobians).
   explicit HandData(const HandModel& model);
 
   int num_dofs = 0;                     ///< num_dofs of the model this data was sized for.
@@ -31,8 +32,8 @@ struct HandData {
   /// Joint axis (unit) and a point on it, in H, of each movable joint (num_joints).
   std::vector<Eigen::Vector3d> axis_H;
   std::vector<Eigen::Vector3d> origin_H;
-  std::array<PadKinematics, kNumPads> pads;  ///< Every pad, indexed by PadId.
-  bool jacobians_valid = false;              ///< True when the last FK call computed the Jacobians.
+  std::vector<PadKinematics> pads;  ///< Every pad (num_pads), indexed by PadId.
+  bool jacobians_valid = false;     ///< True when the last FK call computed the Jacobians.
 };
 
 }  // namespace trigrasp::kinematics

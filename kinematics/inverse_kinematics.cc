@@ -197,6 +197,11 @@ IkResult SolveIk(const HandModel& model, const std::vector<IkTarget>& targets,
   int num_residuals = 0;
   for (size_t i = 0; i < targets.size(); ++i) {
     const std::string field = "SolveIk: targets[" + std::to_string(i) + "]";
+    const int pad = static_cast<int>(targets[i].pad);
+    if (pad < 0 || pad >= model.num_pads()) {
+      throw std::invalid_argument(field + ".pad: no pad " + std::to_string(pad) + " (hand has " +
+                                  std::to_string(model.num_pads()) + ")");
+    }
     if (!targets[i].p_O.allFinite()) throw std::invalid_argument(field + ".p_O is not finite");
     num_residuals += 3;
     if (targets[i].n_O) {

@@ -21,7 +21,7 @@ inline constexpr int kMaxIkTargets = 7;
 /// should also equal n_O (a unit vector; for a contact, the contract's inward contact normal,
 /// which is the direction the pad pushes).
 struct IkTarget {
-  PadId pad = PadId::kF1Tip;
+  PadId pad = PadId::kF1Tip;  ///< Any pad of the hand (PadId(i) for HandModel::pads()[i]).
   Eigen::Vector3d p_O = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> n_O;
 };

@@ -8,9 +8,6 @@
 #include <type_traits>
 #include <variant>
 
-#include "kinematics/forward_kinematics.h"
-#include "kinematics/hand_data.h"
-
 namespace trigrasp::taxonomy {
 namespace {
 
@@ -60,6 +57,43 @@ double RadiusAt(const meshes::Shape& shape, double z) {
 double HeightOf(const meshes::Shape& shape) {
   if (const auto* c = std::get_if<meshes::Cylinder>(&shape)) return c->height;
   return std::get<meshes::Cone>(shape).height;
+}
+
+// The spherical preforms' spread: the angle of F1 and F2 from the direction opposite the thumb,
+// 45-75 degrees (even 120 degree distribution at 60) within what the pair's spread joints reach
+// (+-0.1 rad); for a pair without spread joints, +-0.25 rad around the angle its tip separation
+// spans on a circle of radius `radius` when its tips are that far from the grasp's centre.
+PreformParameter SphericalSpread(const HandLayout& hand, double radius) {
+  constexpr double kMargin = 0.1;
+  double lo = kPi / 4, hi = 5 * kPi / 12, central = kPi / 3;
+  if (hand.pair_spreads) {
+    const double a = std::max(lo, hand.spread_angle_lower - kMargin);
+    const double b = std::min(hi, hand.spread_angle_upper + kMargin);
+    if (a <= b) {
+      lo = a, hi = b;
+    } else {  // the reachable range lies outside 45-75 degrees
+      lo = std::max(0.05, hand.spread_angle_lower - kMargin);
+      hi = std::min(1.4, hand.spread_angle_upper + kMargin);
+    }
+  } else {
+    // The pair's separation when its tips are `radius` from the grasp's centre (linear
+    // interpolation in the closing sweep, clamped at its ends).
+    const auto& r = hand.spherical_radius;
+    const auto& s = hand.spherical_separation;
+    const int n = HandLayout::kClosingSamples;
+    double separation = radius <= r[0] ? s[0] : s[n - 1];
+    for (int k = 1; k < n; ++k) {
+      if (radius >= r[k - 1] && radius <= r[k] && r[k] > r[k - 1]) {
+        separation = s[k - 1] + (s[k] - s[k - 1]) * (radius - r[k - 1]) / (r[k] - r[k - 1]);
+      }
+    }
+    central = std::clamp(std::asin(std::min(1.0, separation / (2 * radius))), 0.1, 1.3);
+    lo = std::max(0.05, central - 0.25);
+    hi = std::min(1.4, central + 0.25);
+  }
+  return Param("spread", "rad", lo, hi, central,
+               "angle of F1 and F2 from the direction opposite the thumb "
+               "(pi/3: even 120 degree distribution)");
 }
 
 }  // namespace
@@ -118,8 +152,12 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
     throw std::invalid_argument("preform primitive: " + error);
   }
   if (!options_.IsValid(&error)) throw std::invalid_argument("preform options: " + error);
-  if (!(hand_.finger_separation >= 0 && hand_.max_depth > 0)) {
-    throw std::invalid_argument("preform hand layout: finger_separation >= 0 and max_depth > 0");
+  if (!(hand_.finger_separation >= 0 && hand_.max_depth > 0 && hand_.min_finger_separation >= 0 &&
+        hand_.min_finger_separation <= hand_.finger_separation &&
+        hand_.spread_angle_lower <= hand_.spread_angle_upper)) {
+    throw std::invalid_argument(
+        "preform hand layout: needs 0 <= min_finger_separation <= finger_separation, "
+        "max_depth > 0, spread_angle_lower <= spread_angle_upper");
   }
   const int nv = NumVariants(type, primitive_.shape);
   if (nv == 0) {
@@ -136,7 +174,8 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
   margin_ = options_.ray_margin_fraction * circum;
   diameter_ = 2.0 * circum;
   f1_ = hand_.mirrored ? 1.0 : -1.0;
-  const double s0 = hand_.finger_separation;
+  const double s0 = hand_.finger_separation;        // nominal F1-F2 separation (the central value)
+  const double s_lo = hand_.min_finger_separation;  // the smallest the hand makes
   const double reach = hand_.max_depth;
 
   num_contacts_ = 3;
@@ -160,14 +199,14 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
                          {"approach_axis", j},
                          {"approach_side", side % 2 == 0 ? -1.0 : 1.0}};
       const double avail = std::min(reach, 2 * hu_);
-      const double s_hi = std::max(s0, std::min(s0 + 0.03, 2 * hb_ - 0.004));
-      const double ob = std::max(0.0, hb_ - s0 / 2 - 0.002);
+      const double s_hi = std::max(s_lo, std::min(s0 + 0.03, 2 * hb_ - 0.004));
+      const double ob = std::max(0.0, hb_ - s_lo / 2 - 0.002);
       params_ = {
           Param("depth", "m", 0.15 * avail, 0.85 * avail, 0.5 * avail,
                 "distance of the contacts from the palm-side face along the approach"),
           Param("offset", "m", -ob, ob, 0.0,
                 "shift of the contacts along x_G (F1->F2) from the face centre line"),
-          Param("spread", "m", s0, s_hi, s0, "distance between the F1 and F2 finger-prints"),
+          Param("spread", "m", s_lo, s_hi, s0, "distance between the F1 and F2 finger-prints"),
       };
     } else {  // thumb-supported pinch
       const int k = variant / 4;
@@ -205,9 +244,7 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
     };
     params_ = common;
     if (type == GraspType::kSpherical) {
-      params_.push_back(Param("spread", "rad", kPi / 4, 5 * kPi / 12, kPi / 3,
-                              "angle of F1 and F2 from the direction opposite the thumb "
-                              "(pi/3: even 120 degree distribution)"));
+      params_.push_back(SphericalSpread(hand_, R));
       params_.push_back(
           Param("depth", "m", 0.5 * R, 1.5 * R, R, "depth of the contacts from the top pole"));
     } else {
@@ -225,15 +262,15 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
     const double H = HeightOf(primitive_.shape);
     const double r_mid = RadiusAt(primitive_.shape, 0.0);
     const double avail = std::min(reach, H);
-    const double z_room = std::max(0.0, H / 2 - s0 / 2 - 0.003);
-    const double s_hi_axis = std::max(s0, std::min(s0 + 0.03, H - 0.006));
+    const double z_room = std::max(0.0, H / 2 - s_lo / 2 - 0.003);
+    const double s_hi_axis = std::max(s_lo, std::min(s0 + 0.03, H - 0.006));
     if (type == GraspType::kPinch) {
       sign_ = variant == 0 ? 1.0 : -1.0;
       variant_values_ = {{"finger_axis_side", sign_}};
       params_ = {
           Param("angle", "rad", -kPi, kPi, 0.0, "direction of the thumb about the axis"),
           Param("height", "m", -z_room, z_room, 0.0, "height of the contacts along the axis"),
-          Param("spread", "m", s0, s_hi_axis, s0, "distance between F1 and F2 along the axis"),
+          Param("spread", "m", s_lo, s_hi_axis, s0, "distance between F1 and F2 along the axis"),
       };
     } else if (type == GraspType::kThumbSupportedPinch) {
       sign_ = variant == 0 ? 1.0 : -1.0;
@@ -250,9 +287,7 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
       variant_values_ = {{"approach_end", sign_}};
       params_ = {
           Param("angle", "rad", -kPi, kPi, 0.0, "roll of the finger distribution about the axis"),
-          Param("spread", "rad", kPi / 4, 5 * kPi / 12, kPi / 3,
-                "angle of F1 and F2 from the direction opposite the thumb "
-                "(pi/3: even 120 degree distribution)"),
+          SphericalSpread(hand_, r_mid),
           Param("depth", "m", 0.15 * avail, 0.85 * avail, 0.5 * avail,
                 "depth of the contacts from the end the hand comes from"),
       };
@@ -267,7 +302,7 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
             Param("height", "m", -z_room, z_room, 0.0, "height of the contacts along the axis"),
             Param("wrap", "rad", 1.75, 2.6, 2.1,
                   "angle about the axis from the palm contact to the fingertips"),
-            Param("spread", "m", s0, std::max(s0, std::min(s0 + 0.02, H - 0.006)), s0,
+            Param("spread", "m", s_lo, std::max(s_lo, std::min(s0 + 0.02, H - 0.006)), s0,
                   "distance between F1 and F2 along the axis"),
         };
       } else {
@@ -282,7 +317,7 @@ Preform::Preform(GraspType type, const meshes::Primitive& virtual_primitive, int
                   "radial position of the F1/F2 contacts on their cap towards the palm"),
             Param("thumb_offset", "m", -0.6 * r3, 0.6 * r3, 0.0,
                   "radial position of the thumb contact on its cap towards the palm"),
-            Param("spread", "m", s0, std::max(s0, std::min(s0 + 0.02, 2 * r12 - 0.004)), s0,
+            Param("spread", "m", s_lo, std::max(s_lo, std::min(s0 + 0.02, 2 * r12 - 0.004)), s0,
                   "distance between F1 and F2 on their cap"),
         };
       }
@@ -459,6 +494,14 @@ void Preform::RaysInP(const PreformVector& t, PreformRays* out) const {
       out->p_O_palm = rp * u + palm_height * ez;
     }
   }
+  // Without a palm contact the palm keeps at least the hand's fingertip height (at the type's
+  // preshape) behind the finger-prints' centroid, so the seed fits a hand shaped like it.
+  const double height = hand_.tip_height[static_cast<int>(type_)];
+  if (num_contacts_ == 3 && height > 0) {
+    const Vector3d c = (out->rays[0].p_OS + out->rays[1].p_OS + out->rays[2].p_OS) / 3;
+    const double behind = z.dot(c - out->p_O_palm);
+    if (behind < height) out->p_O_palm -= z * (height - behind);
+  }
   out->R_OG.col(0) = x;
   out->R_OG.col(1) = y;
   out->R_OG.col(2) = z;
@@ -575,58 +618,6 @@ Eigen::Isometry3d Preform::SeedWristPose(const PreformContacts& contacts,
   X.linear() = R;
   X.translation() = cd - R * cs;
   return X;
-}
-
-Eigen::VectorXd NominalJoints(const kinematics::HandModel& hand, GraspType type) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(hand.num_dofs());
-  double spread = 0;
-  switch (type) {
-    case GraspType::kPinch:
-    case GraspType::kPalmSupportedPinch:
-      spread = 0;
-      break;
-    case GraspType::kThumbSupportedPinch:
-      spread = kPi / 2;
-      break;
-    case GraspType::kSpherical:
-      spread = kPi / 3;
-      break;
-  }
-  for (const kinematics::Finger& f : hand.fingers()) {
-    if (f.spread_dof >= 0) q[f.spread_dof] = spread;
-    if (f.proximal_dof >= 0) q[f.proximal_dof] = 0.9;
-    if (f.distal_dof >= 0 && f.distal_dof != f.proximal_dof) q[f.distal_dof] = 0.35;
-  }
-  return q.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
-}
-
-HandLayout ComputeHandLayout(const kinematics::HandModel& hand) {
-  HandLayout layout;
-  kinematics::HandData data(hand);
-  const Eigen::VectorXd q = NominalJoints(hand, GraspType::kPinch);
-  kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
-  const auto& pads = data.pads;
-  const Vector3d p1 = pads[static_cast<int>(PadId::kF1Tip)].p_HP;
-  const Vector3d p2 = pads[static_cast<int>(PadId::kF2Tip)].p_HP;
-  const Vector3d p3 = pads[static_cast<int>(PadId::kF3Tip)].p_HP;
-  const Vector3d approach = pads[static_cast<int>(PadId::kPalm)].nhat_HP;
-  layout.finger_separation = (p2 - p1).norm();
-  layout.mirrored = (p2 - p1).cross(p3 - 0.5 * (p1 + p2)).dot(approach) < 0;
-  // Reach: the straight thumb's length from its first movable joint, times 0.65.
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(hand.num_dofs());
-  q0 = q0.cwiseMax(hand.q_lower()).cwiseMin(hand.q_upper());
-  kinematics::ForwardKinematics(hand, q0, &data, kinematics::FkLevel::kPoses);
-  const kinematics::Finger& thumb = hand.fingers()[2];
-  double length = 0.12;
-  for (int link : thumb.links) {
-    const int j = hand.link(link).joint;
-    if (j >= 0) {
-      length = (data.pads[static_cast<int>(PadId::kF3Tip)].p_HP - data.origin_H[j]).norm();
-      break;
-    }
-  }
-  layout.max_depth = 0.65 * length;
-  return layout;
 }
 
 std::vector<Preform> MakePreforms(const meshes::Primitive& primitive,

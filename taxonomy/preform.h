@@ -26,6 +26,7 @@
 #include "meshes/ray_cast.h"
 #include "quality/contact.h"
 #include "taxonomy/grasp_type.h"
+#include "taxonomy/hand_layout.h"
 
 namespace trigrasp::taxonomy {
 
@@ -48,21 +49,6 @@ struct PreformParameter {
   double central = 0;  ///< The central value (a sensible default inside the bounds).
   std::string description;  ///< One line: what the parameter does.
 };
-
-/// The few hand dimensions a preform needs (the preform itself is hand-agnostic).
-struct HandLayout {
-  /// Distance between the F1 and F2 fingertip pads when the fingers are side by side (spread 0),
-  /// the smallest F1-F2 separation a Barrett-like hand can make [m].
-  double finger_separation = 0.05;
-  /// How far below the palm surface the fingertips reach comfortably [m]; bounds depths.
-  double max_depth = 0.08;
-  /// True when the hand is the mirror image of the grasp-frame convention (F1 at +x_G).
-  bool mirrored = false;
-};
-
-/// Derives HandLayout from a hand's forward kinematics (fingertip pads at spread 0 and mid
-/// flexion, palm pad normal).
-HandLayout ComputeHandLayout(const kinematics::HandModel& hand);
 
 /// Options of a preform.
 struct PreformOptions {
@@ -127,12 +113,15 @@ struct PreformContacts {
 /// Immutable and thread-safe; ComputeRays / ComputeContacts / ContactPointJacobians do not
 /// allocate. Parameters per (type, primitive) (frame P of the primitive, axis z):
 /// - pinch on a box (24 variants: pinch axis x/y/z x thumb on the +/- face x 4 approach sides):
-///   depth (m, from the palm-side face), offset (m, along x_G), spread (m, F1-F2 distance).
+///   depth (m, from the palm-side face), offset (m, along x_G), spread (m, F1-F2 distance, from
+///   the hand's smallest pinch separation up).
 /// - thumb-supported pinch on a box (12 variants: pinch axis x thumb face): depth, thumb_depth,
 ///   finger_offset (m, F1/F2 line along y_G).
 /// - spherical on a sphere (1): azimuth, elevation (rad, where the palm comes from), angle (rad,
 ///   roll of the finger distribution), spread (rad, half-angle between F1 and F2 seen opposite
-///   the thumb; 60 deg = even 120 deg distribution), depth (m, from the top pole).
+///   the thumb; 60 deg = even 120 deg distribution; within what the spread joints reach, or,
+///   for a pair without spread joints, around the angle its tip separation spans on the
+///   sphere), depth (m, from the top pole).
 /// - palm-supported pinch on a sphere (1): as spherical, with a palm contact at the top pole and
 ///   depth beyond the equator.
 /// - pinch on a cylinder (2: F1->F2 along +z or -z): angle (rad, thumb direction about the
@@ -227,12 +216,6 @@ class Preform {
   bool caps_ = false;  // palm-supported pinch on a cylinder/cone: caps (true) or wrap
   double f1_ = -1;     // side of F1 along x_G: -1, or +1 for a mirrored hand
 };
-
-/// @brief Nominal independent joint values of `hand` for a grasp type (the IK start): spread
-/// 0 (pinch, palm-supported pinch), pi/2 (thumb-supported pinch: F1 and F2 opposing), pi/3
-/// (spherical: about 120 degrees between fingers); proximal flexion 0.9 rad, distal 0.35 rad;
-/// clamped to the limits.
-Eigen::VectorXd NominalJoints(const kinematics::HandModel& hand, GraspType type);
 
 /// Every variant of every allowed type for `primitive` (types in `types` order, or
 /// AllowedGraspTypes when empty).

@@ -8,7 +8,9 @@
 // Contract checked (kinematics/hand_model.h, forward_kinematics.h): bad input throws
 // std::invalid_argument, nothing else; a loaded hand has 1..kMaxDofs dofs, at most kMaxJoints
 // joints, limits lower <= upper, couplings of the documented size, pads with unit normals on
-// existing links, and forward kinematics at the mid-range q gives finite poses and pads.
+// existing links, fingers with 1..kMaxFlexJoints flex joints and a +1/-1 closing sign each, a
+// thumb and a pair that are three distinct fingers, a reference pose and preshapes within the
+// limits, and forward kinematics at the mid-range q gives finite poses and pads.
 
 #include <cmath>
 #include <cstdint>
@@ -59,11 +61,28 @@ void CheckHand(const kin::HandModel& hand) {
   }
   const Eigen::VectorXd values = hand.JointValues(q);
   TRIGRASP_FUZZ_CHECK(values.size() == nj && values.allFinite());
-  for (int p = 0; p < kin::kNumPads; ++p) {
-    const kin::Pad& pad = hand.pad(static_cast<kin::PadId>(p));
+  TRIGRASP_FUZZ_CHECK(hand.num_pads() >= kin::kNumPads);
+  for (int p = 0; p < hand.num_pads(); ++p) {
+    const kin::Pad& pad = hand.pad(p);
     TRIGRASP_FUZZ_CHECK(pad.link >= 0 && pad.link < hand.num_links());
+    TRIGRASP_FUZZ_CHECK(pad.finger >= -1 && pad.finger < 3);
     TRIGRASP_FUZZ_CHECK(pad.p_LP.allFinite());
     TRIGRASP_FUZZ_CHECK(std::abs(pad.nhat_LP.norm() - 1) < 1e-9);
+  }
+  TRIGRASP_FUZZ_CHECK(hand.fingers().size() == 3);
+  TRIGRASP_FUZZ_CHECK(hand.thumb() != hand.pair()[0] && hand.thumb() != hand.pair()[1] &&
+                      hand.pair()[0] != hand.pair()[1]);
+  for (const kin::Finger& f : hand.fingers()) {
+    const int n = static_cast<int>(f.flex_joints.size());
+    TRIGRASP_FUZZ_CHECK(n >= 1 && n <= kin::kMaxFlexJoints);
+    TRIGRASP_FUZZ_CHECK(static_cast<int>(f.closing_signs.size()) == n);
+    for (int s : f.closing_signs) TRIGRASP_FUZZ_CHECK(s == 1 || s == -1);
+    TRIGRASP_FUZZ_CHECK(f.tip_pad >= 0 && f.inner_pad >= 0);
+  }
+  TRIGRASP_FUZZ_CHECK(std::abs(hand.approach().norm() - 1) < 1e-9);
+  TRIGRASP_FUZZ_CHECK(hand.WithinLimits(hand.q_reference()));
+  for (std::string_view type : kin::kPreshapeGraspTypes) {
+    TRIGRASP_FUZZ_CHECK(hand.WithinLimits(hand.preshape(type).q));
   }
   kin::HandData data(hand);
   kin::ForwardKinematics(hand, q, &data);

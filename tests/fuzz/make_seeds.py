@@ -171,17 +171,32 @@ def prim(m):
             return sizes[key]
     return '<sphere radius="0.01" />'
 urdf_prim = re.sub(r'<mesh filename="meshes/(\w+)\.stl" />', prim, urdf)
-for name in ("bh282", "barrett8"):
+
+
+def older_form(name):
+    """A bundled Barrett description in the older form (proximal_joint/distal_joint, F3 the
+    thumb, no closing signs or preshapes), which must keep loading."""
     desc = json.load(open(os.path.join(hands, name + ".json")))
+    for key in ("thumb", "preshapes"):
+        desc.pop(key, None)
+    for fng in desc["fingers"]:
+        flex = fng.pop("flex_joints")
+        fng.pop("closing", None)
+        fng["proximal_joint"], fng["distal_joint"] = flex
+    return desc
+
+
+for name in ("bh282", "barrett8"):
+    desc = older_form(name)
     desc.pop("comment", None)
     desc["urdf"] = "hand.urdf"
     text = json.dumps(desc, indent=1)
     put("hand", name + "_primitives.txt", text + SEP + urdf_prim)
-desc = json.load(open(os.path.join(hands, "bh282.json")))
+desc = older_form("bh282")
 desc.pop("comment", None)
 desc["urdf"] = "hand.urdf"
 put("hand", "bh282_meshes.txt", json.dumps(desc, indent=1) + SEP + urdf)
-explicit = json.load(open(os.path.join(hands, "bh282.json")))
+explicit = older_form("bh282")
 explicit.pop("comment", None)
 explicit["urdf"] = "hand.urdf"
 explicit["sample_spacing"] = 0.01
@@ -189,4 +204,22 @@ for fng in explicit["fingers"]:
     fng["tip_pad"] = {"link": fng["tip_pad"]["link"], "point": [0.03, 0, 0], "normal": [0, 1, 0]}
     fng["inner_pad"]["region"] = {"center": [0, 0, 0], "radius": 0.02}
 put("hand", "bh282_explicit_pads.txt", json.dumps(explicit, indent=1) + SEP + urdf_prim)
+# Today's form on a box hand with three flex joints per finger and scissor spread joints
+# (tests/kinematics/data/scissor3): everything derived, then the same with rules, a held joint,
+# explicit closing signs and the thumb named.
+fixture = os.path.join(ROOT, "tests", "kinematics", "data")
+scissor_urdf = re.sub(r"<!--.*?-->", "", open(os.path.join(fixture, "scissor3.urdf")).read(), flags=re.S)
+scissor = json.load(open(os.path.join(fixture, "scissor3.json")))
+scissor.pop("comment", None)
+scissor["urdf"] = "hand.urdf"
+put("hand", "scissor3_derived.txt", json.dumps(scissor, indent=1) + SEP + scissor_urdf)
+scissor["thumb"] = "A"
+scissor["couplings"] = [{"joint": "A_j3", "follows": "A_j2", "multiplier": 0, "offset": 0.1}]
+scissor["fingers"][0]["closing"] = [1, 1, 1]
+scissor["fingers"][2]["flex_joints"] = ["C_j1", "C_j2", "C_j3"]
+scissor["preshapes"] = {"default": {"flex": 0.3},
+                        "spherical": {"spread_angle": 0.2, "joints": {"scissor_b": 0.1}},
+                        "palm_supported_pinch": {"enabled": False}}
+scissor["palm"] = [scissor["palm"], {"name": "palm_edge", "direction": [1, 0, 0]}]
+put("hand", "scissor3_rules.txt", json.dumps(scissor, indent=1) + SEP + scissor_urdf)
 put("hand", "not_json.txt", "{\"name\": \"x\", \"urdf\": " + SEP + "<robot name='x'/>")

@@ -371,5 +371,32 @@ TEST(HandCollision, Barrett8SelfDistanceWitnessesLieOnTheHulls) {
   }
 }
 
+// The KG-3's proximal travel is limited by the fingers meeting (kg3.json: the meshes first
+// touch at 1.35 rad with straight tips): open (q = 0) and at 1.30 rad every finger pair is
+// apart; at 1.40 rad and fully closed (the URDF limit 1.51) two fingertips interpenetrate by
+// several millimetres, which the hull-hull check reports as a negative distance.
+TEST(HandCollision, ClosedKg3FingersPenetrateEachOther) {
+  const HandModel m = LoadHand("kg3");
+  const SelfCollisionChecker checker(m, false, 1.0);
+  EXPECT_EQ(checker.pairs().size(), 12u);  // 3 finger pairs x 2 x 2 links, none touching open
+  HandData d(m);
+  std::vector<LinkDistance> out;
+  auto closest = [&](double proximal) {
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(m.num_dofs(), proximal);
+    ForwardKinematics(m, q, &d);
+    checker.Distances(d, &out);
+    double worst = std::numeric_limits<double>::infinity();
+    for (const LinkDistance& x : out) {
+      EXPECT_NE(m.link(x.link).finger, m.link(x.other_link).finger);
+      worst = std::min(worst, x.distance);
+    }
+    return worst;
+  };
+  EXPECT_GT(closest(0.0), 0.01);  // F2 and F3 side by side: 2 cm apart
+  EXPECT_GT(closest(1.30), 0.0);
+  EXPECT_LT(closest(1.40), -0.003);
+  EXPECT_LT(closest(m.q_upper()[0]), -0.01);
+}
+
 }  // namespace
 }  // namespace trigrasp::kinematics

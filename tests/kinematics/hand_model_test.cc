@@ -40,11 +40,34 @@ TEST(HandModel, BundledHandsHaveTheDocumentedStructure) {
     EXPECT_GE(m->fingers()[0].spread_dof, 0);
     EXPECT_GE(m->fingers()[1].spread_dof, 0);
     EXPECT_EQ(m->fingers()[2].spread_dof, -1);  // the thumb has no spread joint
+    EXPECT_EQ(m->thumb(), 2);
     for (const char* j : {"bh_j11_joint", "bh_j12_joint", "bh_j13_joint", "bh_j21_joint",
                           "bh_j22_joint", "bh_j23_joint", "bh_j32_joint", "bh_j33_joint"}) {
       EXPECT_GE(m->JointIndex(j), 0) << m->name() << " " << j;
     }
   }
+  // SDH (SOURCES.md): 8 revolute joints, the knuckle mimic leaves 7 dofs; F3 the thumb.
+  const HandModel sdh = LoadHand("sdh");
+  EXPECT_EQ(sdh.num_joints(), 8);
+  EXPECT_EQ(sdh.num_dofs(), 7);
+  EXPECT_EQ(sdh.root_link_name(), "sdh_palm_link");
+  EXPECT_EQ(sdh.fingers()[sdh.thumb()].name, "F3");
+  EXPECT_EQ(sdh.fingers()[0].spread_dof, sdh.fingers()[1].spread_dof);  // one knuckle motor
+  // KG-3: 6 revolute joints, each tip held by its multiplier-0 coupling: 3 dofs, one per
+  // finger; F3 (the URDF's finger 1, alone on +x) the thumb.
+  const HandModel kg3 = LoadHand("kg3");
+  EXPECT_EQ(kg3.num_joints(), 6);
+  EXPECT_EQ(kg3.num_dofs(), 3);
+  EXPECT_EQ(kg3.fingers()[kg3.thumb()].name, "F3");
+  EXPECT_EQ(kg3.pad(PadId::kF3Tip).link_name, "j2n6s300_link_finger_tip_1");
+  for (const Finger& f : kg3.fingers()) {
+    EXPECT_EQ(f.spread_joint, -1);
+    ASSERT_EQ(f.flex_joints.size(), 2u);
+    EXPECT_EQ(kg3.joint_multiplier()[f.flex_joints[1]], 0.0);
+    EXPECT_EQ(f.proximal_dof, f.distal_dof);
+  }
+  EXPECT_EQ(BundledHandNames(),
+            (std::vector<std::string>{"barrett8", "bh282", "bh280", "sdh", "kg3"}));
 }
 
 // Couplings as the bh282 URDF says: bh_j21 mimics bh_j11 (x1), bh_jk3 = 0.3442622950819672 bh_jk2.
@@ -83,7 +106,7 @@ TEST(HandModel, Barrett8JointsAreIndependent) {
 // and the fingertip pads sit near the tip (more than 3 cm from the distal joint axis; the
 // distal link reaches 5.9 cm from it).
 TEST(HandModel, DerivedPadsLieOnTheHullSupportPlane) {
-  for (const std::string& name : BundledHandNames()) {
+  for (const char* name : {"barrett8", "bh282", "bh280"}) {
     const HandModel m = LoadHand(name);
     for (int p = 0; p < kNumPads; ++p) {
       const Pad& pad = m.pad(PadId(p));
@@ -225,7 +248,8 @@ TEST(HandModel, BadInputNamesTheProblem) {
   expect_error(replace("\"toy.urdf\"", "\"missing.urdf\""), "missing.urdf");
   expect_error(replace("[\"f1\"]", "[\"nope\"]"), "fingers[0].links");
   expect_error(replace("\"follows\": \"j1\"", "\"follows\": \"jx\""), "jx");
-  expect_error(replace("\"name\": \"F2\"", "\"name\": \"F9\""), "fingers[1].name");
+  expect_error(replace("\"name\": \"F2\"", "\"name\": \"F1\""), "fingers[1].name");
+  expect_error(replace("\"name\": \"F2\"", "\"name\": \"palm\""), "fingers[1].name");
   expect_error(replace("\"normal\": [0, 0, 2]", "\"normal\": [0, 0, 0]"), "tip_pad.normal");
   EXPECT_THROW(LoadHand("no_such_hand"), std::invalid_argument);
 }

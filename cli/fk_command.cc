@@ -1,6 +1,7 @@
 // `trigrasp fk --hand HAND --joints JSON` (contract §4): every link's pose and every pad's point
 // and normal in the hand base frame (the URDF root link).
 
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,6 +25,8 @@ struct FkArgs {
 
 void RunFk(const FkArgs& args, ExitCode* code) {
   const kinematics::HandModel hand = kinematics::LoadHand(args.hand);
+  // What the loader had to assume (e.g. q = 0 outside a joint's limits): one line each.
+  for (const std::string& w : hand.warnings()) std::cerr << "trigrasp fk: warning: " << w << "\n";
   // --joints is inline JSON (starts with '{' or '['), or else a file name ("-" = stdin).
   std::string text = args.joints;
   const auto first = text.find_first_not_of(" \t\r\n");
@@ -50,7 +53,7 @@ void AddFkCommand(CLI::App& app, ExitCode* code) {
   CLI::App* cmd = app.add_subcommand(
       "fk", "Forward kinematics: link poses and pads in the hand base frame (JSON)");
   cmd->add_option("--hand", args->hand,
-                  "Bundled hand (barrett8, bh282, bh280) or a hand description JSON file")
+                  "Bundled hand (barrett8, bh282, bh280, sdh, kg3) or a hand description JSON file")
       ->capture_default_str();
   cmd->add_option("--joints", args->joints,
                   "JSON object {joint_name: value} (radians/metres; any URDF joint, missing = 0), "

@@ -142,7 +142,7 @@ void AddPlanCommand(CLI::App& app, ExitCode* code) {
   auto a = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand("plan", "Plan the best grasp of an object (contract §7)");
   cmd->add_option("OBJECT", a->object, "Mesh file (OBJ, STL, PLY) or primitive spec")->required();
-  cmd->add_option("--hand", a->hand, "Hand: barrett8, bh282, bh280 or a description JSON")
+  cmd->add_option("--hand", a->hand, "Hand: barrett8, bh282, bh280, sdh, kg3 or a description JSON")
       ->capture_default_str();
   cmd->add_option("--planner", a->planner, "optimize or random")->capture_default_str();
   cmd->add_option("--grasp-type", a->grasp_types,

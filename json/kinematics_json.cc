@@ -51,7 +51,8 @@ Eigen::VectorXd ParseHandJoints(const kinematics::HandModel& hand, const nlohman
     }
     given[j] = true;
   }
-  // Each dof from its own joint if given, else from the first given joint coupled to it.
+  // Each dof from its own joint if given, else from the first given joint coupled to it (a joint
+  // held at a constant, multiplier 0, sets no dof).
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nd);
   std::vector<int> source(nd, -1);
   for (int d = 0; d < nd; ++d) {
@@ -60,7 +61,7 @@ Eigen::VectorXd ParseHandJoints(const kinematics::HandModel& hand, const nlohman
   }
   for (int j = 0; j < nj; ++j) {
     const int d = hand.joint_dof()[j];
-    if (given[j] && source[d] < 0) {
+    if (given[j] && source[d] < 0 && hand.joint_multiplier()[j] != 0) {
       q[d] = (value[j] - hand.coupling_offset()[j]) / hand.joint_multiplier()[j];
       source[d] = j;
     }
@@ -68,6 +69,11 @@ Eigen::VectorXd ParseHandJoints(const kinematics::HandModel& hand, const nlohman
   const Eigen::VectorXd implied = hand.JointValues(q);
   for (int j = 0; j < nj; ++j) {
     const int d = hand.joint_dof()[j];
+    if (given[j] && hand.joint_multiplier()[j] == 0 && std::abs(implied[j] - value[j]) > 1e-9) {
+      throw std::invalid_argument("joints: " + hand.joint_names()[j] + " = " + Num(value[j]) +
+                                  " contradicts its coupling (held at " +
+                                  Num(hand.coupling_offset()[j]) + ")");
+    }
     if (given[j] && std::abs(implied[j] - value[j]) > 1e-9) {
       throw std::invalid_argument(
           "joints: " + hand.joint_names()[j] + " = " + Num(value[j]) + " contradicts " +
@@ -107,13 +113,12 @@ nlohmann::json HandFkJson(const kinematics::HandModel& hand, const kinematics::H
   nlohmann::json links = nlohmann::json::object();
   for (int i = 0; i < hand.num_links(); ++i) links[hand.link(i).name] = HandPoseJson(data.X_HL[i]);
   nlohmann::json pads = nlohmann::json::object();
-  for (int p = 0; p < kinematics::kNumPads; ++p) {
+  for (int p = 0; p < hand.num_pads(); ++p) {
     const auto id = static_cast<kinematics::PadId>(p);
-    pads[std::string(kinematics::PadName(id))] = {
-        {"finger", std::string(kinematics::PadFinger(id))},
-        {"link", hand.pad(id).link_name},
-        {"position", Vec(data.pads[p].p_HP)},
-        {"normal", Vec(data.pads[p].nhat_HP)}};
+    pads[hand.pad(p).name] = {{"finger", std::string(hand.PadFingerName(id))},
+                              {"link", hand.pad(id).link_name},
+                              {"position", Vec(data.pads[p].p_HP)},
+                              {"normal", Vec(data.pads[p].nhat_HP)}};
   }
   Eigen::VectorXd q = data.q;
   return {{"hand", hand.name()},

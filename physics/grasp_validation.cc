@@ -109,22 +109,15 @@ ValidationResult ValidateGrasp(const kinematics::HandModel& hand, const PhysicsO
     const double v = std::clamp(joint_values(j), hand.joint_lower()(j), hand.joint_upper()(j));
     d->qpos[m->jnt_qposadr[id]] = v;
   }
-  // Actuator targets: plan, and plan + squeeze for flexion dofs (every finger dof but spread).
+  // Actuator targets: plan, and plan squeezed further in each flex dof's closing direction (the
+  // hand description's closing signs; spread dofs and joints outside the fingers stay).
   std::vector<double> target_plan(hand.num_dofs()), target_squeeze(hand.num_dofs());
-  std::vector<char> is_spread(hand.num_dofs(), 0);
-  for (const kinematics::Finger& f : hand.fingers()) {
-    if (f.spread_dof >= 0) is_spread[f.spread_dof] = 1;
-  }
-  std::vector<char> is_finger(hand.num_dofs(), 0);
-  for (const kinematics::Finger& f : hand.fingers()) {
-    for (int dof : f.dofs) is_finger[dof] = 1;
-  }
   for (int dd = 0; dd < hand.num_dofs(); ++dd) {
     const int j = hand.JointIndex(hand.dof_names()[dd]);
     const double plan = std::clamp(joint_values(j), hand.joint_lower()(j), hand.joint_upper()(j));
     target_plan[dd] = plan;
-    const double extra = (is_finger[dd] && !is_spread[dd]) ? options.squeeze : 0.0;
-    target_squeeze[dd] = std::min(plan + extra, hand.joint_upper()(j));
+    target_squeeze[dd] = std::clamp(plan + hand.dof_closing_sign(dd) * options.squeeze,
+                                    hand.joint_lower()(j), hand.joint_upper()(j));
     d->ctrl[dd] = plan;
   }
 

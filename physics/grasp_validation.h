@@ -48,8 +48,9 @@ struct ValidationOptions {
   double kp = 5.0;             ///< Position-actuator gain [N m / rad] per independent dof.
   double joint_damping = 0.2;  ///< Joint damping [N m s / rad].
   double link_mass = 0.1;  ///< Mass of every moving hand link [kg] (URDF values are placeholders).
-  /// Added to the planned value of every flexion dof (not the spread dofs) as the actuator target,
-  /// clamped to the joint limit: with kp = 5 a blocked finger presses with about 5 * 0.1 = 0.5 N m.
+  /// Added along its closing sign to the planned value of every flexion dof (not the spread dofs)
+  /// as the actuator target, clamped to the joint limits: with kp = 5 a blocked finger presses
+  /// with about 5 * 0.1 = 0.5 N m.
   double squeeze = 0.1;      ///< rad.
   double close_time = 0.3;   ///< s to ramp the targets from the plan to plan + squeeze.
   double settle_time = 0.5;  ///< s held at plan + squeeze before the first push.

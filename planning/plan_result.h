@@ -20,7 +20,7 @@ namespace trigrasp::planning {
 /// One contact of a planned grasp (object frame O).
 struct GraspContact {
   kinematics::PadId pad = kinematics::PadId::kF1Tip;  ///< Pad that touches.
-  std::string finger;  ///< "F1", "F2", "F3" or "palm" (kinematics::PadFinger).
+  std::string finger;  ///< Finger name from the hand description, or "palm" (PadFingerName).
   std::string link;    ///< URDF link carrying the pad.
   Eigen::Vector3d p_OC = Eigen::Vector3d::Zero();      ///< Contact point on the surface [m].
   Eigen::Vector3d nhat_OC = Eigen::Vector3d::UnitZ();  ///< Unit normal INTO the object.

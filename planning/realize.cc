@@ -80,7 +80,7 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const taxonomy::Pre
     const kinematics::PadId pad = contacts.contacts[i].ray.pad;
     GraspContact c;
     c.pad = pad;
-    c.finger = std::string(kinematics::PadFinger(pad));
+    c.finger = std::string(hand.PadFingerName(pad));
     c.link = hand.pad(pad).link_name;
     c.p_OC = contacts.contacts[i].contact.p_OC;
     c.nhat_OC = contacts.contacts[i].contact.nhat_OC;

@@ -385,6 +385,23 @@ PYBIND11_MODULE(trigrasp, m) {
                                return names;
                              })
       .def_property_readonly("root_link", &kinematics::HandModel::root_link_name)
+      .def_property_readonly("finger_names",
+                             [](const kinematics::HandModel& h) {
+                               std::vector<std::string> names;
+                               for (const auto& f : h.fingers()) names.push_back(f.name);
+                               return names;
+                             })
+      .def_property_readonly(
+          "thumb", [](const kinematics::HandModel& h) { return h.fingers()[h.thumb()].name; },
+          "name of the finger opposing the other two")
+      .def_property_readonly("pad_names",
+                             [](const kinematics::HandModel& h) {
+                               std::vector<std::string> names;
+                               for (const auto& p : h.pads()) names.push_back(p.name);
+                               return names;
+                             })
+      .def_property_readonly("warnings", &kinematics::HandModel::warnings,
+                             "what the loader had to assume (e.g. q = 0 outside a limit)")
       .def("joint_values", &JointValues, py::arg("q"),
            "{joint name: value} of every movable joint for independent variables q.")
       .def("fk", &LinkPoses, py::arg("joints"), py::arg("wrist_pose") = Eigen::Matrix4d::Identity(),
@@ -396,7 +413,8 @@ PYBIND11_MODULE(trigrasp, m) {
       });
 
   m.def("load_hand", &kinematics::LoadHand, py::arg("name_or_path") = "barrett8",
-        "Loads a bundled hand ('barrett8', 'bh282', 'bh280') or a hand description JSON.");
+        "Loads a bundled hand ('barrett8', 'bh282', 'bh280', 'sdh', 'kg3') or a hand description\n"
+        "JSON.");
   m.def("bundled_hands", &kinematics::BundledHandNames);
 
   // Planning.

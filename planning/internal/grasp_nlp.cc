@@ -388,7 +388,7 @@ bool GraspNlp::GraspAt(const Eigen::VectorXd& z, PlannedGrasp* grasp) {
     const kinematics::PadId pad = contacts_.contacts[i].ray.pad;
     GraspContact gc;
     gc.pad = pad;
-    gc.finger = std::string(kinematics::PadFinger(pad));
+    gc.finger = std::string(hand_.PadFingerName(pad));
     gc.link = hand_.pad(pad).link_name;
     gc.p_OC = contacts_.contacts[i].contact.p_OC;
     gc.nhat_OC = contacts_.contacts[i].contact.nhat_OC;

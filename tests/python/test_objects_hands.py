@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import trigrasp
-from conftest import cli_json
+from conftest import SOURCE_DIR, cli_json
 
 
 def test_box_primitive_geometry():
@@ -95,3 +95,31 @@ def test_hand_fk_in_a_wrist_frame_and_couplings():
         hand.fk(np.zeros(hand.num_dofs + 1))
     with pytest.raises(ValueError, match="no_such"):
         hand.fk({"no_such_joint": 0.1})
+
+
+def test_sdh_and_kg3_load_and_match_the_cli():
+    assert {"sdh", "kg3"} <= set(trigrasp.bundled_hands())
+    for name, dofs, thumb in (("sdh", 7, "F3"), ("kg3", 3, "F3")):
+        hand = trigrasp.load_hand(name)
+        assert hand.num_dofs == dofs
+        assert hand.finger_names == ["F1", "F2", "F3"]
+        assert hand.thumb == thumb
+        assert hand.warnings == []
+        q = 0.5 * (hand.q_lower + hand.q_upper)
+        values = hand.joint_values(q)
+        poses = hand.fk(q)
+        cli = json.loads(cli_json("fk", "--hand", name, "--joints", json.dumps(values)))
+        assert set(cli["pads"]) == set(hand.pad_names)
+        for link, pose in cli["links"].items():
+            np.testing.assert_allclose(poses[link][:3, 3], pose["position"], atol=1e-15)
+    # The KG-3's tip joints are held at 0 whatever its finger joints do.
+    kg3 = trigrasp.load_hand("kg3")
+    values = kg3.joint_values(kg3.q_upper)
+    assert [values["j2n6s300_joint_finger_tip_%d" % k] for k in (1, 2, 3)] == [0.0, 0.0, 0.0]
+
+
+def test_a_hand_whose_zero_pose_is_outside_its_limits_says_so():
+    path = os.path.join(SOURCE_DIR, "tests", "kinematics", "data", "scissor3.json")
+    hand = trigrasp.load_hand(path)
+    assert hand.thumb == "A"
+    assert len(hand.warnings) == 1 and "C_j1" in hand.warnings[0]

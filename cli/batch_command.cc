@@ -38,7 +38,7 @@ objects whose position modulo N is i; `trigrasp dataset merge` joins the shard f
 The default planner is random: it keeps sampling until it holds K diverse grasps; the optimiser
 returns the accepted grasps its stages reach (usually fewer than K).
 Exit codes: 0 done (per-object failures are in index.csv), 2 bad input.
-Examples:
+Example:
   trigrasp batch meshes/data/ycb --out ycb_grasps --num-grasps 64
   trigrasp batch --manifest objects.txt --hands barrett8,bh282 --out data --validate)";
 
@@ -206,12 +206,18 @@ void AddBatchCommand(CLI::App& app, ExitCode* code) {
 
   CLI::App* ds = app.add_subcommand("dataset", "Work on dataset folders");
   ds->require_subcommand(1);
+  ds->footer(
+      "Subcommands: merge SHARD... --out DIR [--quiet] joins the shard folders of a sharded\n"
+      "batch.\n"
+      "Example:\n  trigrasp dataset merge data/shards/* --out data/merged");
   auto shards = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   CLI::App* merge = ds->add_subcommand(
       "merge", "Join the shard folders of a sharded batch into one dataset folder");
   merge->add_option("SHARDS", *shards, "Shard folders (all N of them)")->required();
   merge->add_option("--out", *out, "The joint dataset folder (new or empty)")->required();
+  // Merging prints no progress; --quiet is accepted as by every command.
+  merge->add_flag("--quiet,-q", "Print nothing on stderr (merge prints only errors there)");
   merge->footer(
       "Grasp files are hard-linked (copied across filesystems); the index is the union.\n"
       "Example:\n  trigrasp dataset merge data/shards/* --out data/merged");

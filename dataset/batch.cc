@@ -236,17 +236,17 @@ BatchSummary RunBatch(const std::vector<ObjectEntry>& objects, const BatchOption
   internal::BatchFolder folder(options.out_dir, settings, versions, options.shard, mine);
   // Finished earlier: skip. Everything else is (re)done.
   std::vector<IndexRow> index = folder.finished();
-  std::vector<ObjectEntry> todo;
+  std::vector<ObjectEntry> pending;
   for (const ObjectEntry& e : mine) {
-    if (!folder.IsFinished(e, options.hands)) todo.push_back(e);
+    if (!folder.IsFinished(e, options.hands)) pending.push_back(e);
   }
 
   BatchSummary summary;
   summary.objects = static_cast<int>(mine.size());
-  summary.objects_skipped = static_cast<int>(mine.size() - todo.size());
+  summary.objects_skipped = static_cast<int>(mine.size() - pending.size());
   summary.note = folder.note();
   summary.threads = std::max(1, std::min(options.threads > 0 ? options.threads : AvailableCpus(),
-                                         static_cast<int>(todo.size())));
+                                         static_cast<int>(pending.size())));
 
   const Shared shared{options, hands, settings, versions};
   std::mutex mutex;  // guards index, summary counters, progress and the index file
@@ -260,9 +260,9 @@ BatchSummary RunBatch(const std::vector<ObjectEntry>& objects, const BatchOption
   for (const IndexRow& r : index) progress.failures += r.status == "error";
 
   auto worker = [&]() {
-    for (size_t i; !stop && (i = next++) < todo.size();) {
+    for (size_t i; !stop && (i = next++) < pending.size();) {
       long grasps = 0;
-      std::vector<IndexRow> rows = RunObject(todo[i], shared, &grasps);
+      std::vector<IndexRow> rows = RunObject(pending[i], shared, &grasps);
       std::lock_guard<std::mutex> lock(mutex);
       try {
         for (IndexRow& r : rows) {

@@ -264,6 +264,9 @@ namespace {
 // Runs one TNLP with the project's Ipopt settings; fills out->details.
 void RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const MarginSettings& settings,
               MarginSolution* out) {
+  // MUMPS is not re-entrant in any phase, its instance's teardown included: the lock is taken
+  // before the application exists and released after it is destroyed.
+  std::lock_guard<std::mutex> lock(MumpsMutex());
   try {
     // No console journal unless debugging: the library never prints.
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
@@ -303,7 +306,6 @@ void RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const MarginSettings& se
                                                       : "limited-memory");
     // A name that never exists, so an ipopt.opt in the working directory cannot interfere.
     const std::string no_file = "trigrasp-no-ipopt-options-file.opt.none";
-    std::lock_guard<std::mutex> lock(MumpsMutex());
     Ipopt::ApplicationReturnStatus status = app->Initialize(no_file);
     if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(tnlp);
     out->details.application_status = static_cast<int>(status);

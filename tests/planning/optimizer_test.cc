@@ -175,8 +175,11 @@ TEST(OptimizerTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
   const OptimizerResult r = PlanOptimize(MakePlanRequest(object, Barrett8()));
   EXPECT_EQ(r.plan.status, PlanStatus::kUnreachable) << r.plan.message;
   EXPECT_FALSE(r.plan.grasp.has_value());
-  // No hang: a handful of IK / Ipopt attempts (generous bound for a loaded CI machine).
-  EXPECT_LT(r.plan.stats.time_ms, 5000.0);
+  // No hang: the search ends by its own rule without a limit (at most unlimited_max_evaluations
+  // quality evaluations; 800 measured), counted in work, not in time, so a slow (sanitizer)
+  // build gives the same answer.
+  EXPECT_LE(r.plan.stats.quality_evaluations, OptimizerOptions().unlimited_max_evaluations);
+  EXPECT_GT(r.plan.stats.quality_evaluations, 0);
 }
 
 TEST(OptimizerTest, GraspTypeNotAllowedByThePrimitiveIsRefused) {

@@ -17,7 +17,5 @@ if(TRIGRASP_WITH_MUJOCO)
   add_executable(planner_benchmark planner_benchmark.cc)
   target_include_directories(planner_benchmark PRIVATE ${TRIGRASP_SOURCE_ROOT})
   target_link_libraries(planner_benchmark PRIVATE trigrasp::planning trigrasp::physics
-                        CLI11::CLI11)
-  target_compile_definitions(planner_benchmark PRIVATE
-    TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+                        trigrasp_bench_common CLI11::CLI11)
 endif()

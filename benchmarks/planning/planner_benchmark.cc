@@ -21,10 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/planning/bench_common.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "physics/grasp_validation.h"
 #include "physics/physics_object.h"
+#include "physics/push_ladder.h"
 #include "planning/plan_request.h"
 #include "planning/planner.h"
 
@@ -32,12 +34,6 @@ namespace trigrasp::benchmarks {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ObjectCase {
-  std::string source;  // spec or path
-  std::string name;    // short name for tables
-  std::string klass;   // box, sphere, cylinder, cone, procedural, ycb
-};
 
 struct Config {
   bool smoke = false;
@@ -73,75 +69,34 @@ struct Run {
   double time_to_first_ms = std::numeric_limits<double>::quiet_NaN();
   bool validated = false, held = false;
   std::string failed_phase;
-  double max_disp_m = std::numeric_limits<double>::quiet_NaN();
-  double max_rot_deg = std::numeric_limits<double>::quiet_NaN();
-  double penetration_m = std::numeric_limits<double>::quiet_NaN();
+  double max_push_held_g = std::numeric_limits<double>::quiet_NaN();  // push ladder
+  int replays = 0;
   double physics_ms = 0;
 };
 
 std::vector<ObjectCase> AllObjects(const Config& cfg) {
-  std::vector<ObjectCase> v;
-  if (cfg.smoke) {
-    v.push_back({"sphere:0.04", "sphere_0.04", "sphere"});
-    v.push_back({"box:0.06,0.04,0.2", "box_0.06x0.04x0.2", "box"});
-    return v;
-  }
-  for (const char* s : {"box:0.06,0.04,0.2", "box:0.05,0.05,0.05", "box:0.08,0.06,0.12"}) {
-    v.push_back({s, s, "box"});
-  }
-  for (const char* s : {"sphere:0.03", "sphere:0.04", "sphere:0.05"}) v.push_back({s, s, "sphere"});
-  for (const char* s : {"cylinder:0.025,0.1", "cylinder:0.03,0.12", "cylinder:0.04,0.15"}) {
-    v.push_back({s, s, "cylinder"});
-  }
-  for (const char* s : {"cone:0.04,0.01,0.15", "cone:0.05,0.02,0.1"}) v.push_back({s, s, "cone"});
-  v.push_back({"cup", "cup", "procedural"});
-  v.push_back({"flask", "flask", "procedural"});
-  std::vector<std::string> ycb;
-  for (const auto& e : fs::directory_iterator(meshes::BundledYcbFolder())) {
-    if (e.path().extension() == ".obj") ycb.push_back(e.path().string());
-  }
-  std::sort(ycb.begin(), ycb.end());
-  for (const std::string& p : ycb) v.push_back({p, fs::path(p).stem().string(), "ycb"});
-  return v;
+  if (!cfg.smoke) return TrainingObjects();
+  return {{"sphere:0.04", "sphere_0.04", "sphere"},
+          {"box:0.06,0.04,0.2", "box_0.06x0.04x0.2", "box"}};
 }
 
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string Num(double x, int precision = 4) {
-  if (std::isnan(x)) return "";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(precision) << x;
-  return s.str();
-}
-
+// The protocol's verdict at cfg.push_g and the push ladder's largest push held in every
+// direction (physics::RunPushLadder).
 void Validate(const Config& cfg, const kinematics::HandModel& hand,
               const physics::PhysicsObject& object, const planning::PlannedGrasp& grasp, Run* r) {
   const auto t0 = std::chrono::steady_clock::now();
   physics::ValidationOptions options;
   options.push_acceleration = 9.81 * cfg.push_g;
   options.sliding_friction = cfg.sliding_friction;
-  const physics::ValidationResult v =
-      physics::ValidateGrasp(hand, object, grasp.X_OH, hand.JointValues(grasp.q), options);
+  const physics::PushLadderResult v =
+      physics::RunPushLadder(hand, object, grasp.X_OH, hand.JointValues(grasp.q), options);
   r->physics_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   r->validated = true;
   r->held = v.held;
   r->failed_phase = v.held ? "" : std::string(physics::PhaseName(v.failed_phase));
-  r->penetration_m = v.initial_penetration_m;
-  double disp = 0, rot = 0;
-  for (const physics::PhaseResult& p : v.phases) {
-    disp = std::max(disp, p.max_displacement_m);
-    rot = std::max(rot, p.max_rotation_rad * 180 / M_PI);
-  }
-  r->max_disp_m = disp;
-  r->max_rot_deg = rot;
+  r->max_push_held_g = v.max_push_held_g;
+  r->replays = v.replays;
 }
 
 // One planner call: the row for the CSV and the grasp (for the physics replay).
@@ -190,7 +145,7 @@ void WriteCsv(const std::string& path, const std::vector<Run>& runs) {
   std::ofstream f(path);
   f << "object,class,planner,budget,budget_value,seed,status,accepted,type,J,J_normalized,"
        "epsilon,time_ms,evaluations,iterations,seeds_tried,time_to_first_ms,validated,held,"
-       "failed_phase,max_displacement_m,max_rotation_deg,initial_penetration_m,physics_ms\n";
+       "failed_phase,max_push_held_g,physics_replays,physics_ms\n";
   // Object names may hold commas (primitive specs): quote that field (RFC 4180).
   for (const Run& r : runs) {
     f << '"' << r.object << '"' << ',' << r.klass << ',' << r.planner << ',' << r.budget << ','
@@ -198,14 +153,14 @@ void WriteCsv(const std::string& path, const std::vector<Run>& runs) {
       << r.type << ',' << Num(r.J, 8) << ',' << Num(r.J_normalized, 8) << ',' << Num(r.epsilon, 8)
       << ',' << Num(r.time_ms, 6) << ',' << r.evaluations << ',' << r.iterations << ','
       << r.seeds_tried << ',' << Num(r.time_to_first_ms, 6) << ',' << r.validated << ',' << r.held
-      << ',' << r.failed_phase << ',' << Num(r.max_disp_m, 6) << ',' << Num(r.max_rot_deg, 6) << ','
-      << Num(r.penetration_m, 6) << ',' << Num(r.physics_ms, 6) << '\n';
+      << ',' << r.failed_phase << ',' << Num(r.max_push_held_g, 3) << ',' << r.replays << ','
+      << Num(r.physics_ms, 6) << '\n';
   }
 }
 
 struct Agg {
-  int runs = 0, accepted = 0, validated = 0, held = 0;
-  std::vector<double> J, eps, time, evals, first;
+  int runs = 0, accepted = 0, validated = 0, held = 0, held_3g = 0;
+  std::vector<double> J, eps, time, evals, first, push;
 };
 
 void Add(Agg* a, const Run& r) {
@@ -221,6 +176,8 @@ void Add(Agg* a, const Run& r) {
   if (r.validated) {
     ++a->validated;
     a->held += r.held;
+    a->held_3g += r.max_push_held_g >= 3.0;
+    a->push.push_back(r.max_push_held_g);
   }
 }
 
@@ -232,16 +189,17 @@ std::string Pct(int k, int n) {
 }
 
 void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<Run>& runs,
-                  double wall_s) {
+                  double wall_s, const std::string& header) {
   std::ofstream f(dir + "/summary.md");
-  f << "# Planner benchmark\n\n";
+  f << "# Planner benchmark\n\n" << header << "\n";
   f << "Hand `" << cfg.hand << "`, " << cfg.seeds << " seed(s) per object, equal time budget "
     << cfg.time_ms << " ms, equal evaluation budget " << cfg.evaluations
     << " quality evaluations (time cap 30 s)" << (cfg.smoke ? ", **smoke mode**" : "")
     << ". Accepted grasps are replayed in MuJoCo (" << cfg.push_g
     << " g pushes along ±x, ±y, ±z, sliding friction " << cfg.sliding_friction
-    << ", held if the object moves < 2 cm and turns < 15°). Wall time " << Num(wall_s, 3)
-    << " s.\n\n";
+    << ", held if the object moves < 2 cm and turns < 15°), then the push ladder finds the largest "
+       "of 0.5, 1, 2, 3, 5, 8 g held in every direction. Wall time "
+    << Num(wall_s, 3) << " s.\n\n";
   f << "J: median over accepted grasps (contract §3; `inf` when d = 0). Time to first: when the "
        "equal-time run's anytime trace (both planners' `on_progress`) first held an accepted "
        "grasp. J vs time: the best J of that trace within each of ";
@@ -252,8 +210,9 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
     f << "## Per object class, equal " << (std::string(budget) == "time" ? "time" : "evaluations")
       << " budget\n\n";
     f << "| class | planner | accepted | median J | median ε | median time [ms] | median "
-         "evaluations | median time to first [ms] | physics hold |\n";
-    f << "|---|---|---|---|---|---|---|---|---|\n";
+         "evaluations | median time to first [ms] | physics hold | median push held [g] | "
+         "holds 3 g |\n";
+    f << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::map<std::pair<std::string, std::string>, Agg> by_class;
     for (const Run& r : runs) {
       if (r.budget != budget) continue;
@@ -263,14 +222,15 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
       f << "| " << key.first << " | " << key.second << " | " << Pct(a.accepted, a.runs) << " | "
         << Num(Median(a.J), 3) << " | " << Num(Median(a.eps), 3) << " | " << Num(Median(a.time), 4)
         << " | " << Num(Median(a.evals), 4) << " | " << Num(Median(a.first), 4) << " | "
-        << Pct(a.held, a.validated) << " |\n";
+        << Pct(a.held, a.validated) << " | " << Num(Median(a.push), 3) << " | "
+        << Pct(a.held_3g, a.validated) << " |\n";
     }
     f << "\n";
   }
 
   f << "## Per object (equal time budget)\n\n";
   f << "| object | class | planner | accepted | median J | median ε | median time [ms] | hold "
-       "|\n|---|---|---|---|---|---|---|---|\n";
+       "| median push held [g] |\n|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::tuple<std::string, std::string, std::string>, Agg> by_object;
   std::vector<std::tuple<std::string, std::string, std::string>> order;
   for (const Run& r : runs) {
@@ -283,7 +243,8 @@ void WriteSummary(const Config& cfg, const std::string& dir, const std::vector<R
     const Agg& a = by_object[key];
     f << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key) << " | "
       << Pct(a.accepted, a.runs) << " | " << Num(Median(a.J), 3) << " | " << Num(Median(a.eps), 3)
-      << " | " << Num(Median(a.time), 4) << " | " << Pct(a.held, a.validated) << " |\n";
+      << " | " << Num(Median(a.time), 4) << " | " << Pct(a.held, a.validated) << " | "
+      << Num(Median(a.push), 3) << " |\n";
   }
   f << "\n## Physics failures (equal time budget)\n\n";
   std::map<std::pair<std::string, std::string>, int> failures;
@@ -347,7 +308,9 @@ void WritePlotData(const std::string& dir, const std::vector<Run>& runs,
 int Main(int argc, char** argv) {
   Config cfg;
   CLI::App app{"trigrasp planner benchmark: optimiser vs random re-sampling, physics replay"};
-  app.add_flag("--smoke", cfg.smoke, "Two objects, one seed, short budgets (seconds; CTest)");
+  app.add_flag(
+      "--smoke", cfg.smoke,
+      "Two objects, one seed, short budgets, physics for the equal-time runs only (CTest)");
   app.add_option("--out", cfg.out_dir, "Results folder (created)");
   app.add_option("--hand", cfg.hand, "Hand (barrett8)");
   app.add_option("--seeds", cfg.seeds, "Seeds per object and planner (3)");
@@ -447,7 +410,8 @@ int Main(int argc, char** argv) {
         e.run.klass = oc.klass;
         e.run.budget = "evals";
         e.run.budget_value = static_cast<double>(cfg.evaluations);
-        if (phys && e.grasp) Validate(cfg, hand, *phys, *e.grasp, &e.run);
+        // Smoke runs replay only the equal-time grasps (a ladder is up to four replays).
+        if (phys && e.grasp && !cfg.smoke) Validate(cfg, hand, *phys, *e.grasp, &e.run);
         runs.push_back(e.run);
         std::cerr << ' ' << planner[0] << seed << (t.run.accepted ? '+' : '-')
                   << (t.run.validated ? (t.run.held ? 'H' : 'D') : '.') << std::flush;
@@ -462,7 +426,7 @@ int Main(int argc, char** argv) {
     return 1;
   }
   WriteCsv(cfg.out_dir + "/runs.csv", runs);
-  WriteSummary(cfg, cfg.out_dir, runs, wall_s);
+  WriteSummary(cfg, cfg.out_dir, runs, wall_s, RunHeader(argc, argv));
   WritePlotData(cfg.out_dir, runs, cfg.ladder);
   std::cerr << "planner_benchmark: " << runs.size() << " runs in " << Num(wall_s, 3)
             << " s; results in " << cfg.out_dir << "\n";

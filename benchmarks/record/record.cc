@@ -38,7 +38,11 @@ std::string RecordHeader(const std::string& title, int argc, char** argv) {
   s << "- commit: " << (commit.empty() ? "unknown" : commit) << "\n";
   s << "- machine: " << FirstLine("/proc/cpuinfo", "model name") << ", "
     << std::thread::hardware_concurrency() << " hardware threads\n";
-  s << "- load average (1, 5, 15 min) at the start: " << FirstLine("/proc/loadavg", "") << "\n";
+  // /proc/loadavg: the three averages, then runnable/total tasks and the last PID.
+  std::istringstream load(FirstLine("/proc/loadavg", ""));
+  std::string l1, l5, l15;
+  load >> l1 >> l5 >> l15;
+  s << "- load average (1, 5, 15 min) at the start: " << l1 << " " << l5 << " " << l15 << "\n";
   char when[64];
   const std::time_t now = std::time(nullptr);
   std::strftime(when, sizeof(when), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));

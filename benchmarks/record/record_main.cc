@@ -40,8 +40,14 @@ std::string Table(const std::vector<benchmark::BenchmarkReporter::Run>& runs) {
     }
     const char* unit = benchmark::GetTimeUnitString(r.time_unit);
     char wall[64], cpu[64];
-    std::snprintf(wall, sizeof(wall), "%.4g %s", r.GetAdjustedRealTime(), unit);
-    std::snprintf(cpu, sizeof(cpu), "%.4g %s", r.GetAdjustedCPUTime(), unit);
+    if (r.aggregate_unit == benchmark::kPercentage) {
+      // The coefficient of variation is a ratio held unscaled in the accumulated times.
+      std::snprintf(wall, sizeof(wall), "%.3g %%", 100 * r.real_accumulated_time);
+      std::snprintf(cpu, sizeof(cpu), "%.3g %%", 100 * r.cpu_accumulated_time);
+    } else {
+      std::snprintf(wall, sizeof(wall), "%.4g %s", r.GetAdjustedRealTime(), unit);
+      std::snprintf(cpu, sizeof(cpu), "%.4g %s", r.GetAdjustedCPUTime(), unit);
+    }
     s << "| " << r.benchmark_name() << " | " << wall << " | " << cpu << " | " << r.iterations
       << " | ";
     bool first = true;

@@ -32,8 +32,8 @@ palm_supported_pinch; cylinder: all four; cone: spherical, palm_supported_pinch.
 --grasp-type takes one name or a comma-separated list (tried in that order).
 Output (contract §7): {"status", "message", "object", "hand", "planner", "settings",
 "grasp": {"type", "preform", "wrist_pose", "joints", "contacts", "quality",
-"max_penetration_m", "max_reach_error_m"} or null, "stats"}; with --num-grasps K also
-"grasps": [up to K such grasps, best first, pairwise diverse: another grasp type, or the wrist
+"max_penetration_m", "max_reach_error_m", "max_self_penetration_m"} or null, "stats"}; with
+--num-grasps K also "grasps": [up to K such grasps, best first, pairwise diverse: another grasp type, or the wrist
 >= 1 cm or >= 15 deg from every kept grasp of its type] and "grasp" = grasps[0].
 Exit codes: 0 grasp found, 1 no acceptable grasp (JSON still written, "message" says why),
 2 bad input.)";

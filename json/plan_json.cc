@@ -54,7 +54,8 @@ nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
           {"contacts", contacts},
           {"quality", QualityToJson(grasp.quality)},
           {"max_penetration_m", JsonNumber(grasp.max_penetration_m)},
-          {"max_reach_error_m", JsonNumber(grasp.max_reach_error_m)}};
+          {"max_reach_error_m", JsonNumber(grasp.max_reach_error_m)},
+          {"max_self_penetration_m", JsonNumber(grasp.max_self_penetration_m)}};
 }
 
 nlohmann::json PlanSettingsToJson(const planning::PlanRequest& request,

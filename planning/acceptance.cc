@@ -83,9 +83,15 @@ bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOp
   return true;
 }
 
+kinematics::SelfCollisionChecker MakeAcceptanceSelfChecker(const kinematics::HandModel& hand) {
+  return kinematics::SelfCollisionChecker(hand, /*include_palm=*/true);
+}
+
 AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
-                                 const kinematics::HandModel& hand, const PlannedGrasp& grasp,
-                                 const AcceptanceOptions& options, kinematics::HandData* scratch) {
+                                 const kinematics::HandModel& hand,
+                                 const kinematics::SelfCollisionChecker& self,
+                                 const PlannedGrasp& grasp, const AcceptanceOptions& options,
+                                 kinematics::HandData* scratch) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("acceptance options: " + error);
   if (grasp.q.size() != hand.num_dofs()) {
@@ -114,13 +120,30 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
 
   std::vector<kinematics::LinkDistance> distances;
   distances.reserve(hand.num_links());
+  // Finger against finger and against the palm: a few hull pairs, cheaper than the object.
+  double min_self = std::numeric_limits<double>::infinity();
+  int self_a = -1, self_b = -1;
+  if (!stop) {
+    self.Distances(*scratch, &distances);
+    for (const kinematics::LinkDistance& d : distances) {
+      if (d.distance < min_self) {
+        min_self = d.distance;
+        self_a = d.link;
+        self_b = d.other_link;
+      }
+    }
+  }
+  r.max_self_penetration_m = std::isfinite(min_self) ? std::max(0.0, -min_self) : 0.0;
+  r.self_collision_ok = r.max_self_penetration_m <= options.max_penetration_m;
+  const bool stop_self = stop || (options.stop_at_first_failure && !r.self_collision_ok);
+
   kinematics::HandObjectOptions hoo;
   // Only penetration matters here: links and sample groups whose Lipschitz lower bound is
   // positive cannot penetrate, so a zero cutoff skips them and the result stays exact; with
   // -max_penetration_m only what can exceed the limit is sampled.
   hoo.cutoff_m = options.exact_penetration ? 0.0 : -options.max_penetration_m;
   double min_distance = std::numeric_limits<double>::infinity();
-  if (!stop) {
+  if (!stop_self) {
     kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);
     for (const kinematics::LinkDistance& d : distances) {
       min_distance = std::min(min_distance, d.distance);
@@ -131,7 +154,7 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
 
   r.table_ok = true;
   r.min_table_clearance_m = std::numeric_limits<double>::infinity();
-  if (options.table && !(stop || (options.stop_at_first_failure && !r.penetration_ok))) {
+  if (options.table && !(stop_self || (options.stop_at_first_failure && !r.penetration_ok))) {
     kinematics::HandTableDistances(hand, *scratch, grasp.X_OH, options.z_table, &distances);
     for (const kinematics::LinkDistance& d : distances) {
       r.min_table_clearance_m = std::min(r.min_table_clearance_m, d.distance);
@@ -139,8 +162,8 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
     r.table_ok = r.min_table_clearance_m >= -options.max_table_penetration_m;
   }
 
-  r.accepted = r.force_closure && r.reach_ok && r.surface_ok && r.penetration_ok && r.table_ok &&
-               r.limits_ok;
+  r.accepted = r.force_closure && r.reach_ok && r.surface_ok && r.self_collision_ok &&
+               r.penetration_ok && r.table_ok && r.limits_ok;
   if (!r.force_closure) {
     r.reason = "the contacts are not force closure";
   } else if (!r.limits_ok) {
@@ -151,6 +174,10 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   } else if (!r.surface_ok) {
     r.reason = "a contact is " + Mm(r.max_surface_distance_m) + " from the surface (limit " +
                Mm(options.max_surface_distance_m) + ")";
+  } else if (!r.self_collision_ok) {
+    r.reason = "links " + hand.link(self_a).name + " and " + hand.link(self_b).name +
+               " overlap by " + Mm(r.max_self_penetration_m) + " (limit " +
+               Mm(options.max_penetration_m) + ")";
   } else if (!r.penetration_ok) {
     r.reason = "a link penetrates the object by " + Mm(r.max_penetration_m) + " (limit " +
                Mm(options.max_penetration_m) + ")";
@@ -163,6 +190,7 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
 void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp) {
   grasp->max_reach_error_m = report.max_reach_error_m;
   grasp->max_penetration_m = report.max_penetration_m;
+  grasp->max_self_penetration_m = report.max_self_penetration_m;
 }
 
 std::vector<quality::Contact> QualityContacts(const PlannedGrasp& grasp) {

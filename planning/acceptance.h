@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
@@ -46,7 +47,8 @@ struct AcceptanceOptions {
   /// smaller than the true one. True: the exact value (what planners report).
   bool exact_penetration = true;
   /// True (for search loops): the checks stop at the first failing one, in the order of
-  /// AcceptanceReport::reason (force closure, limits, reach, surface, penetration, table), so the
+  /// AcceptanceReport::reason (force closure, limits, reach, surface, self-collision, penetration,
+  /// table), so the
   /// verdict and the reason are the same but the measures of the checks not run stay 0. The
   /// hand-object distances, the costly part, then run only for grasps that reach their contacts.
   bool stop_at_first_failure = false;
@@ -61,11 +63,15 @@ struct AcceptanceReport {
   bool reach_ok = false;
   bool surface_ok = false;
   bool penetration_ok = false;
+  bool self_collision_ok = false;  ///< no two links overlap by more than max_penetration_m.
   bool table_ok = false;
   bool limits_ok = false;
   double max_reach_error_m = 0;
   double max_surface_distance_m = 0;
-  double max_penetration_m = 0;      ///< max(0, -min signed distance of any link to the object).
+  double max_penetration_m = 0;  ///< max(0, -min signed distance of any link to the object).
+  /// max(0, -min signed distance between the hulls of two links the checker pairs: links of
+  /// different fingers, and finger links against the palm).
+  double max_self_penetration_m = 0;
   double min_table_clearance_m = 0;  ///< lowest hull vertex above the table (with a table).
   std::string reason;  ///< "" when accepted, else the first failed check with its value.
 };
@@ -74,13 +80,24 @@ struct AcceptanceReport {
 /// contact within max_reach_error_m of where its pad's link touches it (LinkTouchPoint at the FK
 /// of grasp.q, grasp.X_OH: the pad point itself when the pad faces the surface), every contact
 /// within max_surface_distance_m of the surface (|signed distance|), no link penetrating the object
-/// by more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), with a table
-/// nothing below it, and q within the joint limits. Does not modify the grasp.
+/// by more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), no two links
+/// overlapping by more than max_penetration_m (finger against finger and finger against palm:
+/// `self`, FCL on the link hulls), with a table nothing below it, and q within the joint limits.
+/// Does not modify the grasp.
+/// @param self The hand's self-collision checker, built once per hand with include_palm = true
+///   (MakeAcceptanceSelfChecker); immutable, so one serves every thread.
 /// @param[in,out] scratch HandData for `hand` (FK of the grasp on return).
 /// @throws std::invalid_argument if q has the wrong size or an option is bad.
 AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
-                                 const kinematics::HandModel& hand, const PlannedGrasp& grasp,
-                                 const AcceptanceOptions& options, kinematics::HandData* scratch);
+                                 const kinematics::HandModel& hand,
+                                 const kinematics::SelfCollisionChecker& self,
+                                 const PlannedGrasp& grasp, const AcceptanceOptions& options,
+                                 kinematics::HandData* scratch);
+
+/// The self-collision checker acceptance uses for `hand`: finger-finger and finger-palm pairs
+/// (pairs already touching in the reference pose, such as a knuckle seated in the palm, excluded).
+/// `hand` must outlive it.
+kinematics::SelfCollisionChecker MakeAcceptanceSelfChecker(const kinematics::HandModel& hand);
 
 /// Objects below this many acceptance tolerances across cannot be told from a miss: with the
 /// defaults (1 mm reach and penetration) anything under 5 mm, the loader's unit-check floor.
@@ -93,7 +110,7 @@ inline constexpr double kMinObjectSizeInTolerances = 5.0;
 bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOptions& options,
                            std::string* why);
 
-/// Copies the measured reach error and penetration of `report` into `grasp`.
+/// Copies the measured reach error, penetration and self-penetration of `report` into `grasp`.
 void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp);
 
 /// Contacts of a grasp as quality contacts (same order).

@@ -76,6 +76,7 @@ std::vector<PlannedGrasp> GraspCollector::Take() {
 std::vector<PlannedGrasp> FinalizeGrasps(std::vector<PlannedGrasp> grasps,
                                          const meshes::ObjectModel& object,
                                          const kinematics::HandModel& hand,
+                                         const kinematics::SelfCollisionChecker& self,
                                          const quality::QualityOptions& quality,
                                          const AcceptanceOptions& acceptance,
                                          kinematics::HandData* data, std::string* rejection) {
@@ -85,7 +86,7 @@ std::vector<PlannedGrasp> FinalizeGrasps(std::vector<PlannedGrasp> grasps,
   out.reserve(grasps.size());
   for (PlannedGrasp& g : grasps) {
     g.quality = ReportedQuality(object, g, quality);
-    const AcceptanceReport report = CheckAcceptance(object, hand, g, exact, data);
+    const AcceptanceReport report = CheckAcceptance(object, hand, self, g, exact, data);
     StoreAcceptanceMeasures(report, &g);
     if (report.accepted) {
       out.push_back(std::move(g));

@@ -68,10 +68,12 @@ class GraspCollector {
 /// with exact measures (stored in the grasp); grasps that fail it are dropped (the last reason
 /// goes to *rejection when given). Sorted by the reported J, best first (stable).
 /// @param[in] acceptance the request's tolerances (exact_penetration is set here).
+/// @param[in] self the hand's acceptance self-collision checker (MakeAcceptanceSelfChecker).
 /// @param[in,out] data HandData of `hand` (scratch).
 std::vector<PlannedGrasp> FinalizeGrasps(std::vector<PlannedGrasp> grasps,
                                          const meshes::ObjectModel& object,
                                          const kinematics::HandModel& hand,
+                                         const kinematics::SelfCollisionChecker& self,
                                          const quality::QualityOptions& quality,
                                          const AcceptanceOptions& acceptance,
                                          kinematics::HandData* data, std::string* rejection);

@@ -104,13 +104,14 @@ class OptimizerRun {
   OptimizerResult* result_;
   const meshes::ObjectModel& object_;
   const kinematics::HandModel& hand_;
+  // Finger-finger and finger-palm pairs: acceptance and the NLP's self-collision rows.
+  const kinematics::SelfCollisionChecker self_;
   internal::QueryBudget budget_;
   AcceptanceOptions exact_acceptance_, search_acceptance_;
   std::vector<std::vector<taxonomy::Preform>> preforms_;
   kinematics::HandData data_;
   std::optional<internal::Sampler> sampler_;
   std::optional<internal::HandStage> hand_stage_;
-  std::unique_ptr<kinematics::SelfCollisionChecker> self_;
   std::unique_ptr<internal::NlpPolisher> polisher_;
   std::vector<Candidate> pool_;  // best first
   // K > 1: every accepted grasp of every stage also goes to the grasp set (the search is the
@@ -134,6 +135,7 @@ OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& o
       result_(result),
       object_(*request.object),
       hand_(*request.hand),
+      self_(MakeAcceptanceSelfChecker(*request.hand)),
       budget_(request.budget),
       data_(*request.hand) {
   if (request.num_grasps > 1) set_.emplace(request.num_grasps, request.diversity);
@@ -155,7 +157,7 @@ void OptimizerRun::Execute() {
     preforms_.push_back(taxonomy::MakePreforms(request_.virtual_primitive, {type}, layout));
   }
   sampler_.emplace(&preforms_, options_.trials_per_chain, options_.perturbation, request_.seed);
-  hand_stage_.emplace(object_, hand_, request_.quality, search_acceptance_, RealizeOptions{},
+  hand_stage_.emplace(object_, hand_, self_, request_.quality, search_acceptance_, RealizeOptions{},
                       &budget_, &data_);
   // Phase 1 (every plan): explore. Phase 2: improve the best unlimited_improvements grasps.
   // Phase 3 (only with a limit): the explorer and the improvers share the rest of the budget.
@@ -289,7 +291,6 @@ void OptimizerRun::Polish(int index) {
   const double cpu0 = ThreadCpuMs();
   pool_[index].polished = true;
   if (!polisher_) {
-    self_ = std::make_unique<kinematics::SelfCollisionChecker>(hand_, /*include_palm=*/true);
     internal::PolishSettings ps;
     ps.margin.formulation = options_.ipopt_formulation;
     ps.margin.max_iterations = options_.ipopt_max_iterations;
@@ -302,7 +303,7 @@ void OptimizerRun::Polish(int index) {
     ps.nlp.table_allowance_m =
         options_.ipopt_penetration_fraction * request_.acceptance.max_table_penetration_m;
     polisher_ = std::make_unique<internal::NlpPolisher>(
-        object_, hand_, request_.quality, search_acceptance_, self_.get(), ps, &budget_, &data_);
+        object_, hand_, request_.quality, search_acceptance_, self_, ps, &budget_, &data_);
   }
   const Candidate start = pool_[index];
   const internal::PolishOutcome out =
@@ -385,7 +386,7 @@ void OptimizerRun::Finish() {
   for (Candidate& c : pool_) {
     c.grasp.quality = ReportedQuality(object_, c.grasp, request_.quality);
     const AcceptanceReport rep =
-        CheckAcceptance(object_, hand_, c.grasp, exact_acceptance_, &data_);
+        CheckAcceptance(object_, hand_, self_, c.grasp, exact_acceptance_, &data_);
     if (!rep.accepted) {
       last_acceptance_failure_ = rep.reason + ", in the exact re-check of the best grasp";
       continue;
@@ -398,7 +399,7 @@ void OptimizerRun::Finish() {
     break;
   }
   if (set_ && plan.grasp) {
-    plan.grasps = FinalizeGrasps(set_->Take(), object_, hand_, request_.quality,
+    plan.grasps = FinalizeGrasps(set_->Take(), object_, hand_, self_, request_.quality,
                                  request_.acceptance, &data_, &last_acceptance_failure_);
     // Best first as with K = 1: J, ties (kTieTolerance) broken by ε. The collector ranks by
     // J_normalized alone, so the grasp K = 1 returns leads the set, replacing any near it.

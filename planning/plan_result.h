@@ -39,6 +39,8 @@ struct PlannedGrasp {
   quality::GraspQuality quality;
   double max_penetration_m = 0;  ///< Deepest penetration of any hand link into the object (>= 0).
   double max_reach_error_m = 0;  ///< Largest pad-to-contact distance.
+  /// Deepest overlap of two hand links (finger-finger, finger-palm hulls) (>= 0).
+  double max_self_penetration_m = 0;
 };
 
 /// One point of a planner's anytime trace: the best accepted grasp so far (both planners report

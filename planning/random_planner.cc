@@ -65,6 +65,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   kinematics::HandData data(hand);
+  const kinematics::SelfCollisionChecker self = MakeAcceptanceSelfChecker(hand);
   quality::RayShootingWorkspace workspace(taxonomy::kMaxPreformContacts,
                                           std::max(request.quality.cone_edges, 3));
   quality::WrenchFrame frame;
@@ -153,7 +154,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
             g.quality.s = rs.s;
             g.quality.d = rs.d;
             const AcceptanceReport report =
-                CheckAcceptance(object, hand, g, search_acceptance, &data);
+                CheckAcceptance(object, hand, self, g, search_acceptance, &data);
             StoreAcceptanceMeasures(report, &g);
             if (report.accepted) {
               score = rs.J_normalized;
@@ -179,8 +180,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
 
   // The reported quality (the full evaluation, with epsilon and volume, of the final contacts)
   // and exact acceptance measures: the loop's check bounds penetrations within the limit only.
-  result.grasps = FinalizeGrasps(set.Take(), object, hand, request.quality, request.acceptance,
-                                 &data, &last_acceptance_failure);
+  result.grasps = FinalizeGrasps(set.Take(), object, hand, self, request.quality,
+                                 request.acceptance, &data, &last_acceptance_failure);
   if (!result.grasps.empty()) {
     const PlannedGrasp& best = result.grasps.front();
     result.status = PlanStatus::kSuccess;

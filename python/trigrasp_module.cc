@@ -457,6 +457,8 @@ PYBIND11_MODULE(trigrasp, m) {
                              [](const Grasp& g) { return g.g().max_penetration_m; })
       .def_property_readonly("max_reach_error_m",
                              [](const Grasp& g) { return g.g().max_reach_error_m; })
+      .def_property_readonly("max_self_penetration_m",
+                             [](const Grasp& g) { return g.g().max_self_penetration_m; })
       .def("to_dict", [](const Grasp& g) { return ToPython(g.j()); });
 
   py::class_<Plan, std::shared_ptr<Plan>>(m, "Plan", "Result of trigrasp.plan (contract §7).")

@@ -8,10 +8,12 @@
 namespace trigrasp::planning::internal {
 
 HandStage::HandStage(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                     const kinematics::SelfCollisionChecker& self,
                      const quality::QualityOptions& quality, const AcceptanceOptions& acceptance,
                      const RealizeOptions& realize, QueryBudget* budget, kinematics::HandData* data)
     : object_(object),
       hand_(hand),
+      self_(self),
       quality_(quality),
       acceptance_(acceptance),
       realize_(realize),
@@ -58,7 +60,7 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
   g.quality.J_normalized = rs.J_normalized;
   g.quality.s = rs.s;
   g.quality.d = rs.d;
-  const AcceptanceReport rep = CheckAcceptance(object_, hand_, g, acceptance_, data_);
+  const AcceptanceReport rep = CheckAcceptance(object_, hand_, self_, g, acceptance_, data_);
   StoreAcceptanceMeasures(rep, &g);
   if (rep.accepted) {
     e.outcome = HandEvaluation::Outcome::kAccepted;

@@ -43,8 +43,9 @@ class HandStage {
   /// All references must outlive the stage. `acceptance` is the search check (bounded
   /// penetration, see AcceptanceOptions::exact_penetration).
   HandStage(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
-            const quality::QualityOptions& quality, const AcceptanceOptions& acceptance,
-            const RealizeOptions& realize, QueryBudget* budget, kinematics::HandData* data);
+            const kinematics::SelfCollisionChecker& self, const quality::QualityOptions& quality,
+            const AcceptanceOptions& acceptance, const RealizeOptions& realize, QueryBudget* budget,
+            kinematics::HandData* data);
 
   /// Evaluates θ of `preform`: realises it only when force closure and J_normalized > bound.
   /// Counts one quality evaluation unless the rays miss.
@@ -60,6 +61,7 @@ class HandStage {
 
   const meshes::ObjectModel& object_;
   const kinematics::HandModel& hand_;
+  const kinematics::SelfCollisionChecker& self_;
   quality::QualityOptions quality_;
   AcceptanceOptions acceptance_;
   RealizeOptions realize_;

@@ -10,7 +10,7 @@ namespace trigrasp::planning::internal {
 NlpPolisher::NlpPolisher(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                          const quality::QualityOptions& quality,
                          const AcceptanceOptions& acceptance,
-                         const kinematics::SelfCollisionChecker* self,
+                         const kinematics::SelfCollisionChecker& self,
                          const PolishSettings& settings, QueryBudget* budget,
                          kinematics::HandData* data)
     : object_(object),
@@ -37,7 +37,7 @@ PolishOutcome NlpPolisher::Polish(const taxonomy::Preform& preform,
                                   double start_J_normalized) {
   PolishOutcome out;
   out.start_J_normalized = out.end_J_normalized = start_J_normalized;
-  GraspNlp nlp(object_, hand_, preform, self_, settings_.nlp);
+  GraspNlp nlp(object_, hand_, preform, &self_, settings_.nlp);
   // Every NLP evaluation is one quality evaluation of a contact set; none starts beyond the
   // budget (the solve then stops at its next iteration).
   nlp.set_on_evaluate([this, &out]() {
@@ -88,7 +88,7 @@ PolishOutcome NlpPolisher::Polish(const taxonomy::Preform& preform,
     g.quality.J_normalized = rs.J_normalized;
     g.quality.s = rs.s;
     g.quality.d = rs.d;
-    const AcceptanceReport rep = CheckAcceptance(object_, hand_, g, acceptance_, data_);
+    const AcceptanceReport rep = CheckAcceptance(object_, hand_, self_, g, acceptance_, data_);
     if (rep.accepted) {
       out.end_J_normalized = rs.J_normalized;
       if (rs.force_closure && rs.J >= keep_J) {

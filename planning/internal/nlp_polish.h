@@ -52,10 +52,11 @@ struct PolishOutcome {
 /// Runs the Ipopt stage for one plan (not thread-safe; one per plan).
 class NlpPolisher {
  public:
-  /// `self` may be null (no self-collision rows). All references outlive the polisher.
+  /// `self` gives the self-collision rows and acceptance's self check. All references outlive
+  /// the polisher.
   NlpPolisher(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
               const quality::QualityOptions& quality, const AcceptanceOptions& acceptance,
-              const kinematics::SelfCollisionChecker* self, const PolishSettings& settings,
+              const kinematics::SelfCollisionChecker& self, const PolishSettings& settings,
               QueryBudget* budget, kinematics::HandData* data);
 
   /// Polishes the grasp `start` of `preform` at θ `theta` whose contacts have J_normalized
@@ -68,7 +69,7 @@ class NlpPolisher {
   const kinematics::HandModel& hand_;
   quality::QualityOptions quality_;
   AcceptanceOptions acceptance_;
-  const kinematics::SelfCollisionChecker* self_;
+  const kinematics::SelfCollisionChecker& self_;
   PolishSettings settings_;
   QueryBudget* budget_;
   kinematics::HandData* data_;

@@ -86,6 +86,8 @@ TEST(PlanCommandTest, RandomPlannerContractOutput) {
   EXPECT_TRUE(g["quality"]["force_closure"].get<bool>());
   EXPECT_LE(g["max_penetration_m"].get<double>(), 1e-3);
   EXPECT_LE(g["max_reach_error_m"].get<double>(), 1e-3);
+  EXPECT_GE(g["max_self_penetration_m"].get<double>(), 0.0);
+  EXPECT_LE(g["max_self_penetration_m"].get<double>(), 1e-3);
   EXPECT_GT(j["stats"]["quality_evaluations"].get<long>(), 0);
   EXPECT_GE(j["stats"]["seeds_tried"].get<int>(), 1);
 

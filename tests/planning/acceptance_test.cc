@@ -6,8 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
+#include <utility>
 
+#include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
@@ -18,9 +24,22 @@
 namespace trigrasp::planning {
 namespace {
 
+int LinkIndex(const kinematics::HandModel& hand, const std::string& name) {
+  for (int i = 0; i < hand.num_links(); ++i) {
+    if (hand.link(i).name == name) return i;
+  }
+  return -1;
+}
+
+int DofIndex(const kinematics::HandModel& hand, const std::string& name) {
+  const std::vector<std::string>& d = hand.dof_names();
+  return static_cast<int>(std::find(d.begin(), d.end(), name) - d.begin());
+}
+
 class AcceptanceTest : public ::testing::Test {
  protected:
   const kinematics::HandModel* hand_ = &testing::Barrett8();
+  const kinematics::SelfCollisionChecker self_ = MakeAcceptanceSelfChecker(*hand_);
 };
 
 // The search loops' bounded penetration (exact_penetration = false) against the exact check on
@@ -39,8 +58,8 @@ TEST_F(AcceptanceTest, BoundedPenetrationKeepsTheVerdictAndTheExcess) {
     for (size_t c = 0; c < r.grasp->contacts.size(); ++c) {
       PlannedGrasp g = *r.grasp;
       g.X_OH.translation() += 0.00025 * k * g.contacts[c].nhat_OC;
-      const AcceptanceReport e = CheckAcceptance(object, *hand_, g, exact, &data);
-      const AcceptanceReport b = CheckAcceptance(object, *hand_, g, bounded, &data);
+      const AcceptanceReport e = CheckAcceptance(object, *hand_, self_, g, exact, &data);
+      const AcceptanceReport b = CheckAcceptance(object, *hand_, self_, g, bounded, &data);
       EXPECT_EQ(e.accepted, b.accepted) << k;
       EXPECT_EQ(e.penetration_ok, b.penetration_ok) << k;
       if (e.max_penetration_m > exact.max_penetration_m) {
@@ -77,8 +96,8 @@ TEST_F(AcceptanceTest, StopAtFirstFailureKeepsTheVerdictAndTheReason) {
         g.X_OH.translation() += 0.001 * k * g.contacts[c].nhat_OC;
         g.X_OH.prerotate(
             Eigen::AngleAxisd(0.05 * k * static_cast<double>(c), Eigen::Vector3d::UnitX()));
-        const AcceptanceReport a = CheckAcceptance(object, *hand_, g, full, &data);
-        const AcceptanceReport b = CheckAcceptance(object, *hand_, g, early, &data);
+        const AcceptanceReport a = CheckAcceptance(object, *hand_, self_, g, full, &data);
+        const AcceptanceReport b = CheckAcceptance(object, *hand_, self_, g, early, &data);
         EXPECT_EQ(a.accepted, b.accepted) << k << " " << c;
         EXPECT_EQ(a.reason, b.reason) << k << " " << c;
         if (a.accepted) {
@@ -100,37 +119,104 @@ TEST_F(AcceptanceTest, AcceptanceRejectsEachViolation) {
   ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
   kinematics::HandData data(*hand_);
   AcceptanceOptions ao;
-  EXPECT_TRUE(CheckAcceptance(object, *hand_, *r.grasp, ao, &data).accepted);
+  const AcceptanceReport ok = CheckAcceptance(object, *hand_, self_, *r.grasp, ao, &data);
+  EXPECT_TRUE(ok.accepted) << ok.reason;
+  EXPECT_TRUE(ok.self_collision_ok);
+  EXPECT_LE(ok.max_self_penetration_m, ao.max_penetration_m);
   // The whole hand moved 5 mm away from the object along the first contact's normal: that
   // contact's link no longer touches it (5 mm > 1 mm).
   PlannedGrasp away = *r.grasp;
   away.X_OH.translation() -= 0.005 * away.contacts[0].nhat_OC;
-  const AcceptanceReport ra = CheckAcceptance(object, *hand_, away, ao, &data);
+  const AcceptanceReport ra = CheckAcceptance(object, *hand_, self_, away, ao, &data);
   EXPECT_FALSE(ra.reach_ok);
   EXPECT_GT(ra.max_reach_error_m, 1e-3);
   EXPECT_FALSE(ra.accepted);
   // Pushed 5 mm into the object: the contacting link penetrates (>= ~5 mm - tolerance > 1 mm).
   PlannedGrasp into = *r.grasp;
   into.X_OH.translation() += 0.005 * into.contacts[0].nhat_OC;
-  const AcceptanceReport ri = CheckAcceptance(object, *hand_, into, ao, &data);
+  const AcceptanceReport ri = CheckAcceptance(object, *hand_, self_, into, ao, &data);
   EXPECT_FALSE(ri.penetration_ok);
   EXPECT_GT(ri.max_penetration_m, 1e-3);
   // A joint beyond its upper limit.
   PlannedGrasp limits = *r.grasp;
   limits.q[0] = hand_->q_upper()[0] + 0.1;
-  EXPECT_FALSE(CheckAcceptance(object, *hand_, limits, ao, &data).limits_ok);
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, self_, limits, ao, &data).limits_ok);
   // Not force closure.
   PlannedGrasp weak = *r.grasp;
   weak.quality.force_closure = false;
   weak.quality.J = -0.5;
-  const AcceptanceReport rw = CheckAcceptance(object, *hand_, weak, ao, &data);
+  const AcceptanceReport rw = CheckAcceptance(object, *hand_, self_, weak, ao, &data);
   EXPECT_FALSE(rw.accepted);
   EXPECT_EQ(rw.reason, "the contacts are not force closure");
   // A table plane 0.5 m above the object's top: every link is below it.
   AcceptanceOptions table = ao;
   table.table = true;
   table.z_table = object.bounds().max().z() + 0.5;
-  EXPECT_FALSE(CheckAcceptance(object, *hand_, *r.grasp, table, &data).table_ok);
+  EXPECT_FALSE(CheckAcceptance(object, *hand_, self_, *r.grasp, table, &data).table_ok);
+}
+
+// F1 and F2 spread to face each other (spread pi/2) and closed on their proximal joints until their
+// distal hulls overlap by 2-4 mm (found by BruteForceDepth along the FK, not by the checker):
+// acceptance rejects the pose for self-collision with the depth BruteForceDepth measures. The same
+// hand opened 0.3 rad passes the check, and an accepted grasp reports no overlap beyond the limit.
+TEST_F(AcceptanceTest, FingersDrivenIntoEachOtherAreRejectedWithTheirDepth) {
+  const kinematics::HandModel& hand = *hand_;
+  const int d1 = LinkIndex(hand, "bh_finger_13_link"), d2 = LinkIndex(hand, "bh_finger_23_link");
+  ASSERT_GE(d1, 0);
+  ASSERT_GE(d2, 0);
+  Eigen::VectorXd q = hand.q_reference();
+  q[DofIndex(hand, "bh_j11_joint")] = M_PI / 2;
+  q[DofIndex(hand, "bh_j21_joint")] = M_PI / 2;
+  q[DofIndex(hand, "bh_j13_joint")] = 0.6;
+  q[DofIndex(hand, "bh_j23_joint")] = 0.6;
+  kinematics::HandData data(hand);
+  auto depth_at = [&](double proximal) {
+    q[DofIndex(hand, "bh_j12_joint")] = proximal;
+    q[DofIndex(hand, "bh_j22_joint")] = proximal;
+    kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
+    const Eigen::Matrix3Xd va = data.X_HL[d1] * hand.link(d1).hull.vertices;
+    const Eigen::Matrix3Xd vb = data.X_HL[d2] * hand.link(d2).hull.vertices;
+    return testing::BruteForceDepth(va, vb);
+  };
+  double proximal = 0.3, depth = depth_at(proximal);
+  ASSERT_LT(depth, 0) << "the fingers already overlap when open";
+  const double upper = hand.q_upper()[DofIndex(hand, "bh_j12_joint")];
+  // 50 mrad steps to the first overlap, then 5 mrad steps (each deepens it by well under 2 mm).
+  while (depth < 0 && proximal < upper) depth = depth_at(proximal += 0.05);
+  proximal -= 0.05;
+  depth = depth_at(proximal);
+  while (depth < 2e-3 && proximal < upper) depth = depth_at(proximal += 0.005);
+  ASSERT_GE(depth, 2e-3) << "the distal links never overlap";
+  ASSERT_LE(depth, 4e-3);
+
+  PlannedGrasp g;  // far from the object, force closure claimed: only self-collision can fail
+  g.q = q;
+  g.X_OH.translation() = Eigen::Vector3d(0, 0, 1.0);
+  g.quality.force_closure = true;
+  g.quality.J = 1;
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.03");
+  const AcceptanceReport r = CheckAcceptance(object, hand, self_, g, AcceptanceOptions{}, &data);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_FALSE(r.self_collision_ok);
+  EXPECT_TRUE(r.penetration_ok && r.reach_ok && r.limits_ok);
+  // EPA stops within FCL's tolerance (1e-6) of the true depth; the deepest pair is the distal
+  // pair (the proximal links are farther apart).
+  std::printf("proximal %.3f rad: overlap %.6f mm (checker), %.6f mm (brute force)\n", proximal,
+              r.max_self_penetration_m * 1e3, depth * 1e3);
+  EXPECT_NEAR(r.max_self_penetration_m, depth, 1e-6);
+  // The planner tests' independent check (every finger-finger and finger-palm pair) sees it too.
+  EXPECT_NEAR(testing::DeepestSelfOverlap(hand, q), depth, 1e-6);
+  EXPECT_NE(r.reason.find("bh_finger_13_link and bh_finger_23_link overlap by"), std::string::npos)
+      << r.reason;
+  AcceptanceOptions early;
+  early.stop_at_first_failure = true;
+  EXPECT_EQ(CheckAcceptance(object, hand, self_, g, early, &data).reason, r.reason);
+
+  g.q[DofIndex(hand, "bh_j12_joint")] -= 0.3;
+  g.q[DofIndex(hand, "bh_j22_joint")] -= 0.3;
+  const AcceptanceReport open = CheckAcceptance(object, hand, self_, g, AcceptanceOptions{}, &data);
+  EXPECT_TRUE(open.accepted) << open.reason;
+  EXPECT_EQ(open.max_self_penetration_m, 0);
 }
 
 // Objects within a few tolerances across cannot be judged; 5 mm (the floor at the default 1 mm

@@ -56,6 +56,7 @@ std::optional<Accepted> FindAccepted(const meshes::ObjectModel& object,
   a.preforms = taxonomy::MakePreforms(request.virtual_primitive, request.GraspTypesToTry(),
                                       taxonomy::ComputeHandLayout(hand));
   kinematics::HandData data(hand);
+  const kinematics::SelfCollisionChecker self = MakeAcceptanceSelfChecker(hand);
   std::mt19937_64 rng(seed);
   for (int i = 0; i < 2000; ++i) {
     const int k = static_cast<int>(rng() % a.preforms.size());
@@ -69,7 +70,7 @@ std::optional<Accepted> FindAccepted(const meshes::ObjectModel& object,
     kinematics::IkResult ik;
     PlannedGrasp g = RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
     g.quality = ReportedQuality(object, g, request.quality);
-    if (!CheckAcceptance(object, hand, g, request.acceptance, &data).accepted) continue;
+    if (!CheckAcceptance(object, hand, self, g, request.acceptance, &data).accepted) continue;
     a.preform = k;
     a.config = {theta, g.X_OH, g.q};
     return a;
@@ -209,9 +210,10 @@ TEST(GraspNlpTest, FeasibleSolutionsWithACompleteActiveSetPassAcceptance) {
       ASSERT_TRUE(nlp.GraspAt(z, &g)) << source;
       g.quality = ReportedQuality(object, g, request.quality);
       kinematics::HandData data(hand);
-      const AcceptanceReport rep = CheckAcceptance(object, hand, g, request.acceptance, &data);
+      const AcceptanceReport rep =
+          CheckAcceptance(object, hand, self, g, request.acceptance, &data);
       EXPECT_TRUE(rep.reach_ok && rep.surface_ok && rep.penetration_ok && rep.table_ok &&
-                  rep.limits_ok)
+                  rep.limits_ok && rep.self_collision_ok)
           << source << ": " << rep.reason << " (reach " << rep.max_reach_error_m
           << " m, penetration " << rep.max_penetration_m << " m)";
       ++checked;

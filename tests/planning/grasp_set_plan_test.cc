@@ -38,6 +38,7 @@ void ExpectValidSet(const PlanRequest& request, const PlanResult& r, int k) {
   ASSERT_TRUE(r.grasp.has_value());
   EXPECT_TRUE(SameGrasp(*r.grasp, r.grasps.front()));
   kinematics::HandData data(*request.hand);
+  const kinematics::SelfCollisionChecker self = MakeAcceptanceSelfChecker(*request.hand);
   AcceptanceOptions exact = request.acceptance;
   exact.exact_penetration = true;
   quality::WrenchFrame frame;
@@ -52,9 +53,12 @@ void ExpectValidSet(const PlanRequest& request, const PlanResult& r, int k) {
     for (size_t j = 0; j < i; ++j) {
       EXPECT_FALSE(NearGrasps(r.grasps[j], g, request.diversity)) << j << " and " << i;
     }
-    const AcceptanceReport rep = CheckAcceptance(*request.object, *request.hand, g, exact, &data);
+    const AcceptanceReport rep =
+        CheckAcceptance(*request.object, *request.hand, self, g, exact, &data);
     EXPECT_TRUE(rep.accepted) << i << ": " << rep.reason;
     EXPECT_EQ(rep.max_penetration_m, g.max_penetration_m) << i;
+    EXPECT_EQ(rep.max_self_penetration_m, g.max_self_penetration_m) << i;
+    EXPECT_LE(g.max_self_penetration_m, exact.max_penetration_m) << i;
     const quality::GraspQuality q =
         quality::EvaluateGraspQuality(QualityContacts(g), request.quality, frame);
     EXPECT_EQ(q.J, g.quality.J) << i;

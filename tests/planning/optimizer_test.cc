@@ -89,6 +89,8 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
     }
   }
   EXPECT_GE(deepest, -1e-3);
+  // Self-collision: no two fingers (or a finger and the palm) overlapping beyond the limit.
+  EXPECT_LE(testing::DeepestSelfOverlap(hand, g.q), request.acceptance.max_penetration_m);
   // Quality library on the returned contacts: force closure, and the reported numbers.
   const quality::QualityOptions& q = request.quality;
   quality::WrenchFrame f;
@@ -130,6 +132,7 @@ TEST_P(PrimitiveOptimizerTest, BeatsTheBestOfAThousandRandomSamples) {
   quality::QualityOptions q;
   AcceptanceOptions a;
   kinematics::HandData data(hand);
+  const kinematics::SelfCollisionChecker self = MakeAcceptanceSelfChecker(hand);
   std::mt19937_64 rng(12345);
   double best_random = -std::numeric_limits<double>::infinity();
   int accepted = 0;
@@ -151,7 +154,7 @@ TEST_P(PrimitiveOptimizerTest, BeatsTheBestOfAThousandRandomSamples) {
     PlannedGrasp g = RealizeGrasp(hand, pf, theta, pc, {}, &data, &ik);
     g.quality = ReportedQuality(object, g, q);
     if (!(g.quality.J > best_random)) continue;  // only a better one needs the full check
-    if (CheckAcceptance(object, hand, g, a, &data).accepted) {
+    if (CheckAcceptance(object, hand, self, g, a, &data).accepted) {
       best_random = g.quality.J;
       ++accepted;
     }

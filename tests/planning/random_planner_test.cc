@@ -67,6 +67,9 @@ void ExpectAccepted(const meshes::ObjectModel& object, const kinematics::HandMod
   EXPECT_TRUE(hand.WithinLimits(g.q, 1e-9));
   EXPECT_LE(g.max_penetration_m, 1e-3);
   EXPECT_LE(g.max_reach_error_m, 1e-3);
+  // No two fingers (or a finger and the palm) overlapping beyond the penetration limit.
+  EXPECT_LE(testing::DeepestSelfOverlap(hand, g.q), 1e-3);
+  EXPECT_LE(g.max_self_penetration_m, 1e-3);
   std::vector<quality::Contact> contacts;
   for (const GraspContact& c : g.contacts) contacts.push_back({c.p_OC, c.nhat_OC});
   quality::WrenchFrame frame;

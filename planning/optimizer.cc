@@ -87,7 +87,14 @@ class OptimizerRun {
   int NextImprovement(int pool_size);
   void Improve(int index);
   void Climb(int index);
-  void Polish(int index);
+  // Runs the Ipopt stage from pool_[index], with at most max_evaluations quality evaluations.
+  void Polish(int index, long max_evaluations = std::numeric_limits<long>::max());
+  // Keeps a rejected realisation among the closest ones (by merit) for Rescue.
+  void OfferRejected(const taxonomy::Preform* preform, const taxonomy::PreformVector& theta,
+                     const HandEvaluation& e);
+  // With nothing accepted: polishes the next closest rejected realisation; false when none is
+  // left.
+  bool Rescue();
   // Bound for the hand stage: J_normalized a realisation must beat (ties included).
   double Bound() const;
   // Keeps an accepted grasp; true when it became the best.
@@ -96,6 +103,11 @@ class OptimizerRun {
   bool Ranks(Candidate* a, Candidate* b);
   double Epsilon(Candidate* c);
   void Finish();
+  // The message of status unreachable: the closest rejected grasp, else the last failure.
+  std::string UnreachableSentence() const {
+    return closest_.empty() ? internal::UnreachableMessage(last_acceptance_failure_)
+                            : internal::UnreachableMessage(closest_);
+  }
   double ImproveWork() const { return climb_work_ + ipopt_work_; }
   double ExploreWork() const { return explore_work_; }
 
@@ -114,6 +126,10 @@ class OptimizerRun {
   std::optional<internal::HandStage> hand_stage_;
   std::unique_ptr<internal::NlpPolisher> polisher_;
   std::vector<Candidate> pool_;  // best first
+  // The closest rejected realisations (merit, candidate), best first, and how many were polished.
+  std::vector<std::pair<double, Candidate>> rejected_;
+  size_t rescued_ = 0;
+  long rescue_evaluations_ = 0;
   // K > 1: every accepted grasp of every stage also goes to the grasp set (the search is the
   // one of K = 1).
   std::optional<GraspCollector> set_;
@@ -126,6 +142,7 @@ class OptimizerRun {
   std::string too_small_reason_;         // why the object is below the acceptance tolerances
   std::string last_ray_failure_;         // why the last preform gave no contacts
   std::string last_acceptance_failure_;  // why the last realised grasp was rejected
+  internal::ClosestRejection closest_;   // the rejected realisation nearest to acceptance
 };
 
 OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& options,
@@ -173,6 +190,7 @@ void OptimizerRun::Execute() {
         Improve(next);
         continue;
       }
+      if (Rescue()) continue;
       if (!Limited()) break;
       phase3 = true;
     }
@@ -181,6 +199,7 @@ void OptimizerRun::Execute() {
       Improve(next);
       continue;
     }
+    if (Rescue()) continue;
     if (consecutive_misses_ >= kMaxConsecutiveMisses && !budget_.has_time_limit()) break;
     ExploreOne();
   }
@@ -224,6 +243,8 @@ void OptimizerRun::ExploreOne() {
     last_ray_failure_ = e.reason;
   } else if (e.outcome == Outcome::kRejected) {
     last_acceptance_failure_ = e.reason;
+    closest_.Offer(s.preform->type(), e.report, search_acceptance_, hand_, e.grasp->q);
+    OfferRejected(s.preform, s.theta, e);
   }
   explore_work_ += kSampleCost + kRealizationCost * (hand_stage_->realizations() - realizations);
   result_->summary.explore_ms += MsSince(t0);
@@ -267,6 +288,8 @@ void OptimizerRun::Climb(int index) {
       c.origin = GraspOrigin::kNlopt;
       c.climbed = true;
       Offer(std::move(c));
+    } else if (e.outcome == Outcome::kRejected) {
+      closest_.Offer(pf.type(), e.report, search_acceptance_, hand_, e.grasp->q);
     }
     if (!budget_.Left()) *stop = true;
     return e.merit;
@@ -286,7 +309,7 @@ void OptimizerRun::Climb(int index) {
   result_->summary.nlopt_ms += MsSince(t0);
 }
 
-void OptimizerRun::Polish(int index) {
+void OptimizerRun::Polish(int index, long max_evaluations) {
   const auto t0 = internal::QueryBudget::Clock::now();
   const double cpu0 = ThreadCpuMs();
   pool_[index].polished = true;
@@ -306,8 +329,8 @@ void OptimizerRun::Polish(int index) {
         object_, hand_, request_.quality, search_acceptance_, self_, ps, &budget_, &data_);
   }
   const Candidate start = pool_[index];
-  const internal::PolishOutcome out =
-      polisher_->Polish(*start.preform, start.theta, start.grasp, start.grasp.quality.J_normalized);
+  const internal::PolishOutcome out = polisher_->Polish(
+      *start.preform, start.theta, start.grasp, start.grasp.quality.J_normalized, max_evaluations);
   OptimizerSummary& s = result_->summary;
   ++s.ipopt_polishes;
   s.ipopt_solves += out.solves;
@@ -342,6 +365,50 @@ void OptimizerRun::Polish(int index) {
   }
   result_->polishes.push_back(std::move(record));
   s.ipopt_ms += MsSince(t0);
+}
+
+void OptimizerRun::OfferRejected(const taxonomy::Preform* preform,
+                                 const taxonomy::PreformVector& theta, const HandEvaluation& e) {
+  if (!options_.stages.ipopt || !e.grasp) return;
+  // One start per preform variant (the closest), so the starts differ.
+  const auto open = rejected_.begin() + static_cast<std::ptrdiff_t>(rescued_);
+  const auto same = std::find_if(open, rejected_.end(),
+                                 [&](const auto& r) { return r.second.preform == preform; });
+  if (same != rejected_.end()) {
+    if (same->first >= e.merit) return;
+    rejected_.erase(same);
+  }
+  auto pos = std::find_if(rejected_.begin() + static_cast<std::ptrdiff_t>(rescued_),
+                          rejected_.end(), [&](const auto& r) { return r.first < e.merit; });
+  if (pos - rejected_.begin() >= options_.rescue_starts) return;
+  Candidate c;
+  c.preform = preform;
+  c.theta = theta;
+  c.grasp = *e.grasp;
+  rejected_.insert(pos, {e.merit, std::move(c)});
+  if (static_cast<int>(rejected_.size()) > options_.rescue_starts) rejected_.pop_back();
+}
+
+bool OptimizerRun::Rescue() {
+  const long left = options_.rescue_max_evaluations - rescue_evaluations_;
+  if (!pool_.empty() || rescued_ >= rejected_.size() || left < 2 ||
+      request_.quality.model != quality::ContactModel::kPointWithFriction ||
+      explore_evaluations_ < options_.unlimited_evaluations) {
+    return false;
+  }
+  // A rejected start: any accepted force-closure solution counts (the start's J is no floor).
+  Candidate start = rejected_[rescued_++].second;
+  start.grasp.quality.J = 0;
+  start.grasp.quality.J_normalized = 0;
+  pool_.push_back(std::move(start));
+  const long evaluations = budget_.evaluations();
+  Polish(0, left);
+  rescue_evaluations_ += budget_.evaluations() - evaluations;
+  pool_.erase(std::remove_if(pool_.begin(), pool_.end(),
+                             [](const Candidate& c) { return c.origin != GraspOrigin::kIpopt; }),
+              pool_.end());
+  for (Candidate& c : pool_) c.climbed = true;
+  return true;
 }
 
 double OptimizerRun::Epsilon(Candidate* c) {
@@ -389,6 +456,7 @@ void OptimizerRun::Finish() {
         CheckAcceptance(object_, hand_, self_, c.grasp, exact_acceptance_, &data_);
     if (!rep.accepted) {
       last_acceptance_failure_ = rep.reason + ", in the exact re-check of the best grasp";
+      closest_.Offer(c.grasp.type, rep, exact_acceptance_, hand_, c.grasp.q);
       continue;
     }
     StoreAcceptanceMeasures(rep, &c.grasp);
@@ -446,7 +514,7 @@ void OptimizerRun::Finish() {
   } else if (budget_.time_hit() && s.realizations > 0) {
     // The search went on until the limit and every grasp it realised was rejected.
     plan.status = PlanStatus::kUnreachable;
-    plan.message = internal::UnreachableMessage(last_acceptance_failure_);
+    plan.message = UnreachableSentence();
   } else if (budget_.time_hit()) {
     plan.status = PlanStatus::kTimeLimit;
     plan.message = "the time limit ran out before any grasp was accepted";
@@ -455,7 +523,7 @@ void OptimizerRun::Finish() {
     plan.message = internal::NoForceClosureMessage(any_contacts_, last_ray_failure_);
   } else {
     plan.status = PlanStatus::kUnreachable;
-    plan.message = internal::UnreachableMessage(last_acceptance_failure_);
+    plan.message = UnreachableSentence();
   }
   s.time_ms = budget_.ElapsedMs();
   plan.stats.time_ms = s.time_ms;
@@ -513,6 +581,8 @@ bool OptimizerOptions::IsValid(std::string* error) const {
     return fail("unlimited_max_evaluations: must be >= unlimited_evaluations");
   }
   if (unlimited_improvements < 0) return fail("unlimited_improvements: must be >= 0");
+  if (rescue_starts < 0) return fail("rescue_starts: must be >= 0");
+  if (rescue_max_evaluations < 0) return fail("rescue_max_evaluations: must be >= 0");
   if (!(improve_share >= 0 && improve_share <= 1)) return fail("improve_share: must be in [0, 1]");
   if (improve_pool < 1) return fail("improve_pool: must be >= 1");
   if (nlopt_evaluations < 1) return fail("nlopt_evaluations: must be >= 1");

@@ -67,6 +67,12 @@ struct OptimizerOptions {
   int unlimited_max_evaluations = 800;
   /// Without a limit: how many of the best accepted grasps the improvers start from.
   int unlimited_improvements = 1;
+  /// While nothing is accepted (after unlimited_evaluations): the Ipopt stage starts from the
+  /// closest rejected realisations (preform, wrist and joints move together, which a hand with
+  /// few joints may need to meet its contacts), at most this many of them and this many quality
+  /// evaluations in all (with or without a limit; 0 = never).
+  int rescue_starts = 8;
+  int rescue_max_evaluations = 600;
   // ---- Schedule with a limit ----
   /// Largest share of the work (a deterministic cost estimate: samples, realisations, NLP
   /// evaluations) the improvers may take while the explorer could go on.

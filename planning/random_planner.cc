@@ -89,6 +89,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   bool any_contacts = false;
   std::string last_ray_failure;         // why the last preform gave no contacts
   std::string last_acceptance_failure;  // why the last realised grasp was rejected
+  internal::ClosestRejection closest;   // the rejected realisation nearest to acceptance
   // Every accepted grasp goes to the set; the search ends when it holds K grasps with
   // J >= j_threshold (K = 1: the first such grasp, the paper's Step 5), or the budget ends.
   GraspCollector set(request.num_grasps, request.diversity);
@@ -167,6 +168,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
             } else {
               score = rs.J_normalized - 1.0;
               last_acceptance_failure = report.reason;
+              closest.Offer(preform.type(), report, search_acceptance, hand, g.q);
             }
           }
         }
@@ -195,7 +197,8 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
         Format("time limit of %.0f ms reached before a grasp was accepted", budget.time_limit_ms());
   } else if (any_force_closure) {
     result.status = PlanStatus::kUnreachable;
-    result.message = internal::UnreachableMessage(last_acceptance_failure);
+    result.message = closest.empty() ? internal::UnreachableMessage(last_acceptance_failure)
+                                     : internal::UnreachableMessage(closest);
   } else {
     result.status = PlanStatus::kNoForceClosure;
     result.message = internal::NoForceClosureMessage(any_contacts, last_ray_failure);

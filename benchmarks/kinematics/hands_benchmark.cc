@@ -4,7 +4,7 @@
 // hand: accepted scans / primitives / procedural objects, physics hold rate, planning time and
 // its ratio to barrett8's on the same objects.
 //
-//   hands_benchmark [--hands barrett8,sdh,...] [--out benchmarks/results/hands.md]
+//   hands_benchmark [--hands barrett8,sdh,...] [--record=benchmarks/results/hands.md]
 //                   [--csv hands.csv] [--time-limit-ms 0] [--seed 1] [--no-physics] [--smoke]
 
 #include <sys/utsname.h>
@@ -241,7 +241,7 @@ int Main(int argc, char** argv) {
   std::uint64_t seed = 1;
   bool no_physics = false, smoke = false;
   app.add_option("--hands", hand_list, "Comma list of hands (names or paths); all bundled");
-  app.add_option("--out", out, "Markdown summary file (written atomically)");
+  app.add_option("--record,--out", out, "Markdown summary file (written atomically)");
   app.add_option("--csv", csv, "One row per plan (written atomically)");
   app.add_option("--time-limit-ms", time_limit_ms, "Budget per plan, 0 = the planner's own stop");
   app.add_option("--seed", seed, "Planner seed");

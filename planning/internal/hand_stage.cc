@@ -62,6 +62,7 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
   g.quality.d = rs.d;
   const AcceptanceReport rep = CheckAcceptance(object_, hand_, self_, g, acceptance_, data_);
   StoreAcceptanceMeasures(rep, &g);
+  e.report = rep;
   if (rep.accepted) {
     e.outcome = HandEvaluation::Outcome::kAccepted;
     e.merit = rs.J_normalized;

@@ -34,6 +34,7 @@ struct HandEvaluation {
   /// acceptance measures stored.
   std::optional<PlannedGrasp> grasp;
   double ik_residual_m = 0;  ///< IK residual of the realisation (kRejected, kAccepted).
+  AcceptanceReport report;   ///< The acceptance check of the realisation (kRejected, kAccepted).
   std::string reason;        ///< Why not accepted.
 };
 

@@ -34,7 +34,7 @@ NlpPolisher::NlpPolisher(const meshes::ObjectModel& object, const kinematics::Ha
 
 PolishOutcome NlpPolisher::Polish(const taxonomy::Preform& preform,
                                   const taxonomy::PreformVector& theta, const PlannedGrasp& start,
-                                  double start_J_normalized) {
+                                  double start_J_normalized, long max_evaluations) {
   PolishOutcome out;
   out.start_J_normalized = out.end_J_normalized = start_J_normalized;
   GraspNlp nlp(object_, hand_, preform, &self_, settings_.nlp);
@@ -53,14 +53,17 @@ PolishOutcome NlpPolisher::Polish(const taxonomy::Preform& preform,
     return out;
   }
   opt::MarginSettings ms = settings_.margin;
-  ms.stop = [this]() { return !budget_->Left() || budget_->RemainingEvaluations() < 1; };
+  auto remaining = [&]() {
+    return std::min(budget_->RemainingEvaluations(), max_evaluations - out.evaluations);
+  };
+  ms.stop = [&]() { return !budget_->Left() || remaining() < 1; };
   Eigen::VectorXd z = nlp.Params(nlp.Configuration(nlp.Params(c)));
   // J of the start (force closure: J_normalized = J / (1 + J)) and the least J a solution keeps.
   const double start_J = start_J_normalized >= 1 ? std::numeric_limits<double>::infinity()
                                                  : start_J_normalized / (1 - start_J_normalized);
   const double keep_J = std::isinf(start_J) ? start_J : start_J - settings_.tie_tolerance * start_J;
   for (int round = 0; round <= settings_.max_refinements; ++round) {
-    if (!budget_->Left() || budget_->RemainingEvaluations() < 2) {
+    if (!budget_->Left() || remaining() < 2) {
       out.note += out.note.empty() ? "budget" : "; budget";
       break;
     }

@@ -5,6 +5,7 @@
 // point), extend the set there and solve again, a few times at most. A solution counts only when
 // CheckAcceptance accepts it: feasibility in the NLP is never taken on trust.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,9 +61,11 @@ class NlpPolisher {
               QueryBudget* budget, kinematics::HandData* data);
 
   /// Polishes the grasp `start` of `preform` at θ `theta` whose contacts have J_normalized
-  /// `start_J_normalized`.
+  /// `start_J_normalized`, with at most `max_evaluations` quality evaluations (besides the
+  /// plan's budget).
   PolishOutcome Polish(const taxonomy::Preform& preform, const taxonomy::PreformVector& theta,
-                       const PlannedGrasp& start, double start_J_normalized);
+                       const PlannedGrasp& start, double start_J_normalized,
+                       long max_evaluations = std::numeric_limits<long>::max());
 
  private:
   const meshes::ObjectModel& object_;

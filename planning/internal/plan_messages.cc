@@ -1,6 +1,9 @@
 #include "planning/internal/plan_messages.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 namespace trigrasp::planning::internal {
 
@@ -51,6 +54,82 @@ std::string UnreachableMessage(const std::string& last_failure) {
       "acceptance check";
   if (!last_failure.empty()) m += " (last attempt: " + last_failure + ")";
   return m;
+}
+
+namespace {
+
+std::string Mm(double metres) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3f mm", metres * 1e3);
+  return buf;
+}
+
+}  // namespace
+
+std::string ViolationSentence(const AcceptanceReport& report, const AcceptanceOptions& options,
+                              const kinematics::HandModel& hand, const Eigen::VectorXd& q,
+                              double* worst) {
+  std::vector<std::pair<double, std::string>> failed;  // (measured / limit, clause)
+  auto ratio = [](double measured, double limit) { return measured / std::max(limit, 1e-12); };
+  if (report.max_reach_error_m > options.max_reach_error_m) {
+    failed.push_back({ratio(report.max_reach_error_m, options.max_reach_error_m),
+                      "a pad is " + Mm(report.max_reach_error_m) + " from its contact (limit " +
+                          Mm(options.max_reach_error_m) + ")"});
+  }
+  if (report.max_surface_distance_m > options.max_surface_distance_m) {
+    failed.push_back({ratio(report.max_surface_distance_m, options.max_surface_distance_m),
+                      "a contact is " + Mm(report.max_surface_distance_m) +
+                          " from the surface (limit " + Mm(options.max_surface_distance_m) + ")"});
+  }
+  if (report.max_penetration_m > options.max_penetration_m) {
+    failed.push_back({ratio(report.max_penetration_m, options.max_penetration_m),
+                      "a link penetrates the object by " + Mm(report.max_penetration_m) +
+                          " (limit " + Mm(options.max_penetration_m) + ")"});
+  }
+  if (options.table && report.min_table_clearance_m < -options.max_table_penetration_m) {
+    failed.push_back({ratio(-report.min_table_clearance_m, options.max_table_penetration_m),
+                      "a link is " + Mm(-report.min_table_clearance_m) +
+                          " below the table (limit " + Mm(options.max_table_penetration_m) + ")"});
+  }
+  if (q.size() == hand.num_dofs()) {
+    double excess = 0;
+    int dof = -1;
+    for (int d = 0; d < hand.num_dofs(); ++d) {
+      const double e = std::max(hand.q_lower()[d] - q[d], q[d] - hand.q_upper()[d]);
+      if (e > excess) excess = e, dof = d;
+    }
+    if (dof >= 0 && excess > options.joint_limit_tolerance) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), " is %.4g rad outside its limits", excess);
+      failed.push_back(
+          {ratio(excess, options.joint_limit_tolerance), "joint " + hand.dof_names()[dof] + buf});
+    }
+  }
+  std::stable_sort(failed.begin(), failed.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  *worst = failed.empty() ? 0.0 : failed.front().first;
+  std::string sentence;
+  for (size_t i = 0; i < failed.size(); ++i) {
+    sentence += (i == 0 ? "" : i + 1 == failed.size() ? " and " : ", ") + failed[i].second;
+  }
+  return sentence;
+}
+
+void ClosestRejection::Offer(taxonomy::GraspType type, const AcceptanceReport& report,
+                             const AcceptanceOptions& options, const kinematics::HandModel& hand,
+                             const Eigen::VectorXd& q) {
+  double worst = 0;
+  std::string sentence = ViolationSentence(report, options, hand, q, &worst);
+  if (sentence.empty() || !(worst < worst_)) return;
+  type_ = type;
+  worst_ = worst;
+  sentence_ = std::move(sentence);
+}
+
+std::string UnreachableMessage(const ClosestRejection& closest) {
+  if (closest.empty()) return UnreachableMessage(std::string());
+  return UnreachableMessage(std::string()) + "; the closest was a " +
+         GraspTypeProse(closest.type()) + " grasp, where " + closest.violations();
 }
 
 std::string NoForceClosureMessage(bool any_contacts, const std::string& last_ray_failure) {

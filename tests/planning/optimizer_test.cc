@@ -179,9 +179,12 @@ TEST(OptimizerTest, ObjectLargerThanTheHandSpanIsUnreachableQuickly) {
   EXPECT_EQ(r.plan.status, PlanStatus::kUnreachable) << r.plan.message;
   EXPECT_FALSE(r.plan.grasp.has_value());
   // No hang: the search ends by its own rule without a limit (at most unlimited_max_evaluations
-  // quality evaluations; 800 measured), counted in work, not in time, so a slow (sanitizer)
-  // build gives the same answer.
-  EXPECT_LE(r.plan.stats.quality_evaluations, OptimizerOptions().unlimited_max_evaluations);
+  // quality evaluations for the explorer, 800 measured, and rescue_max_evaluations for the
+  // Ipopt stage from its closest rejected realisations), counted in work, not in time, so a slow
+  // (sanitizer) build gives the same answer.
+  const OptimizerOptions o;
+  EXPECT_LE(r.plan.stats.quality_evaluations,
+            o.unlimited_max_evaluations + o.rescue_max_evaluations);
   EXPECT_GT(r.plan.stats.quality_evaluations, 0);
 }
 
@@ -340,6 +343,26 @@ TEST(OptimizerTest, IpoptStageRunsEndToEnd) {
   }
 }
 
+// The KG-3 has one joint per finger: on the 5 cm sphere no inverse-kinematics realisation of
+// the explored preforms reaches its contacts (its fingertip links, straight and tilted, touch
+// 19-45 mm from them). With nothing accepted, the Ipopt stage starts from the closest rejected
+// realisations and moves preform, wrist and joints together; without those starts the plan
+// stays unreachable, so the accepted grasp is theirs.
+TEST(OptimizerTest, IpoptStageRescuesAHandWhoseRealisationsAllMiss) {
+  const kinematics::HandModel kg3 = kinematics::LoadHand("kg3");
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.05");
+  const PlanRequest request = MakePlanRequest(object, kg3);
+  OptimizerOptions without;
+  without.rescue_starts = 0;
+  const OptimizerResult before = PlanOptimize(request, without);
+  EXPECT_EQ(before.plan.status, PlanStatus::kUnreachable) << before.plan.message;
+  const OptimizerResult r = PlanOptimize(request);
+  ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
+  EXPECT_EQ(r.summary.origin, GraspOrigin::kIpopt);
+  EXPECT_GE(r.summary.ipopt_polishes, 1);
+  ExpectAcceptedIndependently(object, kg3, *r.plan.grasp, request);
+}
+
 TEST(OptimizerTest, StagesParseAndName) {
   EXPECT_EQ(StagesName(ParseStages("nlopt,ipopt")), "nlopt,ipopt");
   EXPECT_EQ(StagesName(ParseStages("ipopt,nlopt")), "nlopt,ipopt");
@@ -384,6 +407,9 @@ TEST(OptimizerTest, InvalidOptionsNameTheField) {
   o = {};
   o.improve_share = 1.5;
   expect_throw(good, o, "optimizer: improve_share");
+  o = {};
+  o.rescue_max_evaluations = -1;
+  expect_throw(good, o, "optimizer: rescue_max_evaluations");
 }
 
 // The NLP's margin is the point-with-friction LP: with another contact model the Ipopt stage is

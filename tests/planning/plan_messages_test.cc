@@ -4,6 +4,8 @@
 // both planners: no message carries an identifier of the code (a snake_case token such as an
 // enum's name, or a kEnumerator), and none contradicts its status.
 
+#include "planning/internal/plan_messages.h"
+
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -118,6 +120,80 @@ TEST(PlanMessages, TimeLimitUsedUpBeforePlanningSaysSo) {
               "the time limit of 300 ms ran out before any grasp was accepted (loading and "
               "fitting took 320 ms of it)");
     EXPECT_LT(r.stats.time_ms, 200.0);  // the planner stopped at once (1 us of budget left)
+  }
+}
+
+// Every failed check is named with its measured value and limit, worst first (measured / limit):
+// a reach failure and the penetration of the same grasp are reported together.
+TEST(PlanMessages, ViolationSentenceNamesEveryFailedCheckWorstFirst) {
+  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  const AcceptanceOptions options;  // 1 mm reach and penetration, 0.5 mm surface
+  AcceptanceReport r;
+  r.max_reach_error_m = 2e-3;       // 2 x its limit
+  r.max_penetration_m = 3e-3;       // 3 x
+  r.max_surface_distance_m = 4e-4;  // within
+  Eigen::VectorXd q = hand.q_reference();
+  double worst = 0;
+  EXPECT_EQ(internal::ViolationSentence(r, options, hand, q, &worst),
+            "a link penetrates the object by 3.000 mm (limit 1.000 mm) and a pad is 2.000 mm "
+            "from its contact (limit 1.000 mm)");
+  EXPECT_DOUBLE_EQ(worst, 3.0);
+  // A joint 0.1 rad past its upper limit: 0.1 / joint_limit_tolerance, far the worst.
+  q[0] = hand.q_upper()[0] + 0.1;
+  const std::string s = internal::ViolationSentence(r, options, hand, q, &worst);
+  EXPECT_EQ(s.rfind("joint " + hand.dof_names()[0] + " is 0.1 rad outside its limits, ", 0), 0u)
+      << s;
+  EXPECT_NEAR(worst, 0.1 / options.joint_limit_tolerance, 1e-6 * worst);
+  // Nothing failed: no sentence.
+  AcceptanceReport ok;
+  EXPECT_EQ(internal::ViolationSentence(ok, options, hand, hand.q_reference(), &worst), "");
+  EXPECT_EQ(worst, 0.0);
+}
+
+// The message names the closest grasp (smallest worst violation), not the last one offered.
+TEST(PlanMessages, UnreachableNamesTheClosestGraspTypeNotTheLastTried) {
+  using taxonomy::GraspType;
+  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
+  const AcceptanceOptions options;
+  const Eigen::VectorXd q = hand.q_reference();
+  internal::ClosestRejection closest;
+  EXPECT_TRUE(closest.empty());
+  AcceptanceReport far, near, tie;
+  far.max_reach_error_m = 30e-3;
+  near.max_reach_error_m = 1.5e-3;
+  near.max_penetration_m = 1.2e-3;
+  tie.max_penetration_m = 1.5e-3;  // ties the pinch's worst: the first offered stays
+  closest.Offer(GraspType::kSpherical, far, options, hand, q);
+  closest.Offer(GraspType::kPinch, near, options, hand, q);
+  closest.Offer(GraspType::kThumbSupportedPinch, tie, options, hand, q);
+  closest.Offer(GraspType::kPalmSupportedPinch, far, options, hand, q);
+  EXPECT_EQ(closest.type(), GraspType::kPinch);
+  EXPECT_DOUBLE_EQ(closest.worst(), 1.5);
+  EXPECT_EQ(internal::UnreachableMessage(closest),
+            "force-closure contacts were found, but no placement of the hand on them passed the "
+            "acceptance check; the closest was a pinch grasp, where a pad is 1.500 mm from its "
+            "contact (limit 1.000 mm) and a link penetrates the object by 1.200 mm (limit "
+            "1.000 mm)");
+}
+
+// End to end: the KG-3 on a 5 cm cube (no accepted grasp within 300 quality evaluations, seed 1)
+// gets a message naming a grasp type and the measured values of its violations, from both
+// planners.
+TEST(PlanMessages, UnreachablePlanNamesTheClosestGraspAndItsMeasures) {
+  const kinematics::HandModel hand = kinematics::LoadHand("kg3");
+  const meshes::ObjectModel object = meshes::LoadObject("box:0.05,0.05,0.05");
+  PlanRequest request = MakePlanRequest(object, hand);
+  request.budget.max_evaluations = 300;
+  const std::regex closest(
+      R"(; the closest was a (pinch|thumb-supported pinch) grasp, where (a pad is|a link )"
+      R"(penetrates the object by|a contact is|joint) .*\(limit [0-9.]+ mm\))");
+  for (PlannerKind planner : {PlannerKind::kOptimize, PlannerKind::kRandom}) {
+    PlannerOptions options;
+    options.planner = planner;
+    const PlanResult r = Plan(request, options);
+    SCOPED_TRACE(std::string(PlannerKindName(planner)) + ": " + r.message);
+    ASSERT_EQ(r.status, PlanStatus::kUnreachable);
+    EXPECT_TRUE(std::regex_search(r.message, closest));
   }
 }
 

@@ -86,6 +86,11 @@ std::string ViolationSentence(const AcceptanceReport& report, const AcceptanceOp
                       "a link penetrates the object by " + Mm(report.max_penetration_m) +
                           " (limit " + Mm(options.max_penetration_m) + ")"});
   }
+  if (report.max_self_penetration_m > options.max_penetration_m) {
+    failed.push_back({ratio(report.max_self_penetration_m, options.max_penetration_m),
+                      "two links of the hand overlap by " + Mm(report.max_self_penetration_m) +
+                          " (limit " + Mm(options.max_penetration_m) + ")"});
+  }
   if (options.table && report.min_table_clearance_m < -options.max_table_penetration_m) {
     failed.push_back({ratio(-report.min_table_clearance_m, options.max_table_penetration_m),
                       "a link is " + Mm(-report.min_table_clearance_m) +

@@ -35,7 +35,8 @@ std::string AcceptedMessage(taxonomy::GraspType type, double J, long evaluations
 std::string UnreachableMessage(const std::string& last_failure);
 
 /// @brief Every check a realised grasp failed, with its measured value and limit, worst first
-/// (by measured / limit): reach, surface distance, penetration, table, joint limits (`q` is the
+/// (by measured / limit): reach, surface distance, penetration, self-collision (two links
+/// overlapping), table, joint limits (`q` is the
 /// grasp's joints, checked against the hand's limits), e.g. "a pad is 20.842 mm from its contact
 /// (limit 1.000 mm) and a link penetrates the object by 3.036 mm (limit 1.000 mm)". Force closure
 /// is not among them (the planners realise force-closure contacts only). Measures the check did

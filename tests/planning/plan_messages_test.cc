@@ -138,6 +138,13 @@ TEST(PlanMessages, ViolationSentenceNamesEveryFailedCheckWorstFirst) {
             "a link penetrates the object by 3.000 mm (limit 1.000 mm) and a pad is 2.000 mm "
             "from its contact (limit 1.000 mm)");
   EXPECT_DOUBLE_EQ(worst, 3.0);
+  // Two fingers overlapping by 1.5 mm: the same limit as penetration, between the two.
+  r.max_self_penetration_m = 1.5e-3;
+  EXPECT_EQ(internal::ViolationSentence(r, options, hand, q, &worst),
+            "a link penetrates the object by 3.000 mm (limit 1.000 mm), a pad is 2.000 mm from "
+            "its contact (limit 1.000 mm) and two links of the hand overlap by 1.500 mm (limit "
+            "1.000 mm)");
+  r.max_self_penetration_m = 0;
   // A joint 0.1 rad past its upper limit: 0.1 / joint_limit_tolerance, far the worst.
   q[0] = hand.q_upper()[0] + 0.1;
   const std::string s = internal::ViolationSentence(r, options, hand, q, &worst);

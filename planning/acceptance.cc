@@ -19,6 +19,21 @@ std::string Mm(double metres) {
   return buf;
 }
 
+// Signed distance of p_O to the hull of the link carrying `pad` where the nearest hull feature is
+// a facet (the largest facet-plane distance; a lower bound of it near edges and corners).
+double HullPlaneDistance(const kinematics::HandModel& hand, const kinematics::HandData& data,
+                         const Eigen::Isometry3d& X_OH, kinematics::PadId pad,
+                         const Eigen::Vector3d& p_O) {
+  const int link = hand.pad(pad).link;
+  const Eigen::Vector3d p_L = (X_OH * data.X_HL[link]).inverse() * p_O;
+  const Eigen::Matrix4Xd& planes = hand.link(link).hull.planes;
+  double d = -std::numeric_limits<double>::infinity();
+  for (int f = 0; f < planes.cols(); ++f) {
+    d = std::max(d, planes.col(f).head<3>().dot(p_L) + planes(3, f));
+  }
+  return d;
+}
+
 }  // namespace
 
 bool AcceptanceOptions::IsValid(std::string* error) const {
@@ -106,9 +121,11 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   r.max_reach_error_m = 0;
   r.max_surface_distance_m = 0;
   for (const GraspContact& c : grasp.contacts) {
-    const Eigen::Vector3d p_O =
-        LinkTouchPoint(hand, *scratch, grasp.X_OH, c.pad, c.p_OC, c.nhat_OC);
-    r.max_reach_error_m = std::max(r.max_reach_error_m, (p_O - c.p_OC).norm());
+    const double reach =
+        c.planned
+            ? (LinkTouchPoint(hand, *scratch, grasp.X_OH, c.pad, c.p_OC, c.nhat_OC) - c.p_OC).norm()
+            : std::abs(HullPlaneDistance(hand, *scratch, grasp.X_OH, c.pad, c.p_OC));
+    r.max_reach_error_m = std::max(r.max_reach_error_m, reach);
     r.max_surface_distance_m =
         std::max(r.max_surface_distance_m, std::abs(object.SignedDistance(c.p_OC).distance));
   }
@@ -185,6 +202,37 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
     r.reason = "a link is " + Mm(-r.min_table_clearance_m) + " below the table";
   }
   return r;
+}
+
+void AddTouchingContacts(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                         const AcceptanceOptions& options, PlannedGrasp* grasp,
+                         kinematics::HandData* scratch) {
+  kinematics::ForwardKinematics(hand, grasp->q, scratch, kinematics::FkLevel::kPoses);
+  kinematics::HandObjectOptions hoo;
+  hoo.cutoff_m = options.max_surface_distance_m;  // farther links are bounded, not refined
+  std::vector<kinematics::LinkDistance> distances;
+  kinematics::HandObjectDistances(hand, *scratch, grasp->X_OH, object, hoo, &distances);
+  for (const kinematics::LinkDistance& d : distances) {
+    if (!(d.distance <= options.max_surface_distance_m)) continue;
+    const bool held =
+        std::any_of(grasp->contacts.begin(), grasp->contacts.end(),
+                    [&](const GraspContact& c) { return hand.pad(c.pad).link == d.link; });
+    if (held) continue;
+    int pad = -1;
+    for (int p = 0; p < kinematics::kNumPads && pad < 0; ++p) {
+      if (hand.pad(static_cast<kinematics::PadId>(p)).link == d.link) pad = p;
+    }
+    if (pad < 0) continue;
+    const meshes::SignedDistanceResult s = object.SignedDistance(d.p_other);
+    GraspContact c;
+    c.pad = static_cast<kinematics::PadId>(pad);
+    c.finger = std::string(hand.PadFingerName(c.pad));
+    c.link = hand.pad(c.pad).link_name;
+    c.p_OC = d.p_other;
+    c.nhat_OC = -s.gradient.normalized();
+    c.planned = false;
+    grasp->contacts.push_back(std::move(c));
+  }
 }
 
 void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp) {

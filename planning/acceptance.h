@@ -77,13 +77,14 @@ struct AcceptanceReport {
 };
 
 /// @brief The acceptance check of both planners: force closure (grasp.quality.J > 0), every
-/// contact within max_reach_error_m of where its pad's link touches it (LinkTouchPoint at the FK
-/// of grasp.q, grasp.X_OH: the pad point itself when the pad faces the surface), every contact
-/// within max_surface_distance_m of the surface (|signed distance|), no link penetrating the object
-/// by more than max_penetration_m (kinematics::HandObjectDistances on the link hulls), no two links
-/// overlapping by more than max_penetration_m (finger against finger and finger against palm:
-/// `self`, FCL on the link hulls), with a table nothing below it, and q within the joint limits.
-/// Does not modify the grasp.
+/// planned contact within max_reach_error_m of where its pad's link touches it (LinkTouchPoint at
+/// the FK of grasp.q, grasp.X_OH: the pad point itself when the pad faces the surface), every
+/// touching contact (AddTouchingContacts) within max_reach_error_m of its link's hull, every
+/// contact within max_surface_distance_m of the surface (|signed distance|), no link penetrating
+/// the object by more than max_penetration_m (kinematics::HandObjectDistances on the link hulls),
+/// no two links overlapping by more than max_penetration_m (finger against finger and finger
+/// against palm: `self`, FCL on the link hulls), with a table nothing below it, and q within the
+/// joint limits. Does not modify the grasp.
 /// @param self The hand's self-collision checker, built once per hand with include_palm = true
 ///   (MakeAcceptanceSelfChecker); immutable, so one serves every thread.
 /// @param[in,out] scratch HandData for `hand` (FK of the grasp on return).
@@ -109,6 +110,18 @@ inline constexpr double kMinObjectSizeInTolerances = 5.0;
 /// Both planners then answer `unreachable` at once; *why (if given) says so with the sizes.
 bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOptions& options,
                            std::string* why);
+
+/// @brief Gives every link that touches the object in the grasp's pose, besides the links already
+/// holding a contact, its contact, so that J and epsilon describe the grasp physics sees (inner
+/// links, the palm). A link touches when its signed distance to the object
+/// (kinematics::HandObjectDistances: hull samples, and object vertices inside the hull) is at most
+/// options.max_surface_distance_m; its contact is the object's surface point nearest the link's
+/// closest sample (that distance's witness), with the inward surface normal there (minus the
+/// signed-distance gradient), on the link's role pad (GraspContact::planned = false). Links
+/// without a role pad (knuckles) carry none. FK of grasp.q is left in *scratch.
+void AddTouchingContacts(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                         const AcceptanceOptions& options, PlannedGrasp* grasp,
+                         kinematics::HandData* scratch);
 
 /// Copies the measured reach error, penetration and self-penetration of `report` into `grasp`.
 void StoreAcceptanceMeasures(const AcceptanceReport& report, PlannedGrasp* grasp);

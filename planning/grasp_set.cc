@@ -85,6 +85,7 @@ std::vector<PlannedGrasp> FinalizeGrasps(std::vector<PlannedGrasp> grasps,
   std::vector<PlannedGrasp> out;
   out.reserve(grasps.size());
   for (PlannedGrasp& g : grasps) {
+    AddTouchingContacts(object, hand, exact, &g, data);
     g.quality = ReportedQuality(object, g, quality);
     const AcceptanceReport report = CheckAcceptance(object, hand, self, g, exact, data);
     StoreAcceptanceMeasures(report, &g);

@@ -63,8 +63,9 @@ class GraspCollector {
   std::vector<PlannedGrasp> grasps_;  // sorted by J_normalized, descending; ties by arrival
 };
 
-/// @brief The reported form of collected grasps: each one's quality is the full evaluation of its
-/// final contacts (ReportedQuality, with epsilon and volume) and its acceptance is checked again
+/// @brief The reported form of collected grasps: each one gains the contacts of every other link
+/// touching the object (AddTouchingContacts), its quality is the full evaluation of those final
+/// contacts (ReportedQuality, with epsilon and volume) and its acceptance is checked again
 /// with exact measures (stored in the grasp); grasps that fail it are dropped (the last reason
 /// goes to *rejection when given). Sorted by the reported J, best first (stable).
 /// @param[in] acceptance the request's tolerances (exact_penetration is set here).

@@ -451,6 +451,7 @@ void OptimizerRun::Finish() {
   // The reported quality is the quality library's full evaluation of the final contacts (with ε
   // and the hull volume), never a solver's value; acceptance is re-checked with exact measures.
   for (Candidate& c : pool_) {
+    AddTouchingContacts(object_, hand_, exact_acceptance_, &c.grasp, &data_);
     c.grasp.quality = ReportedQuality(object_, c.grasp, request_.quality);
     const AcceptanceReport rep =
         CheckAcceptance(object_, hand_, self_, c.grasp, exact_acceptance_, &data_);

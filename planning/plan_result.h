@@ -24,6 +24,9 @@ struct GraspContact {
   std::string link;    ///< URDF link carrying the pad.
   Eigen::Vector3d p_OC = Eigen::Vector3d::Zero();      ///< Contact point on the surface [m].
   Eigen::Vector3d nhat_OC = Eigen::Vector3d::UnitZ();  ///< Unit normal INTO the object.
+  /// True for a contact the preform placed the pad on; false for a link that touches the object
+  /// in the final pose besides them (AddTouchingContacts).
+  bool planned = true;
 };
 
 /// A planned grasp: type, preform, hand pose, contacts and their quality.

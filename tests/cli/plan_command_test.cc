@@ -110,6 +110,50 @@ TEST(PlanCommandTest, RandomPlannerContractOutput) {
   }
 }
 
+// A palm-supported pinch wrapping an 8 cm ball (optimiser, seed 2): besides the planned tips and
+// palm, each finger's inner link rests on the ball, and each reports its contact ("planned":
+// false, on the ball's surface with its inward normal); the reported quality is `trigrasp quality`
+// on all seven contacts.
+TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
+  const CommandRun r =
+      Trigrasp("plan sphere:0.08 --grasp-type palm_supported_pinch --seed 2 --quiet", "wrap");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& g = j["grasp"];
+  int touching = 0;
+  nlohmann::json q = {{"contacts", nlohmann::json::array()},
+                      {"friction", j["settings"]["friction"]},
+                      {"cone_edges", j["settings"]["cone_edges"]},
+                      {"center", j["object"]["center"]},
+                      {"torque_scale", j["object"]["torque_scale"]}};
+  for (const auto& c : g["contacts"]) {
+    q["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}});
+    if (c["planned"].get<bool>()) continue;
+    ++touching;
+    const std::string link = c["link"].get<std::string>();
+    EXPECT_TRUE(link == "bh_finger_12_link" || link == "bh_finger_22_link" ||
+                link == "bh_finger_32_link")
+        << link;
+    // On the ball (radius 0.08 about the origin) within the surface tolerance, normal inward.
+    double r2 = 0, dot = 0;
+    for (int k = 0; k < 3; ++k) {
+      r2 += std::pow(c["point"][k].get<double>(), 2);
+      dot += c["point"][k].get<double>() * c["normal"][k].get<double>();
+    }
+    EXPECT_NEAR(std::sqrt(r2), 0.08, 5e-4) << link;
+    EXPECT_NEAR(dot / std::sqrt(r2), -1.0, 1e-3) << link;  // the sphere's normal is radial
+  }
+  EXPECT_EQ(touching, 3);
+  const std::string qfile = std::string(TRIGRASP_BINARY_DIR) + "/tests/taxonomy/plan_wrap_q.json";
+  std::ofstream(qfile) << q.dump();
+  const CommandRun rq = Trigrasp("quality " + qfile, "wrap_quality");
+  ASSERT_EQ(rq.code, 0) << rq.err;
+  const nlohmann::json jq = nlohmann::json::parse(rq.out);
+  for (const char* k : {"force_closure", "J", "J_normalized", "epsilon", "volume"}) {
+    EXPECT_EQ(jq[k], g["quality"][k]) << k;
+  }
+}
+
 TEST(PlanCommandTest, SameSeedSameJsonDifferentSeedDiffers) {
   const CommandRun a = Trigrasp("plan cylinder:0.03,0.12 --planner random --seed 11", "a");
   const CommandRun b = Trigrasp("plan cylinder:0.03,0.12 --planner random --seed 11", "b");

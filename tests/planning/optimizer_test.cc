@@ -91,6 +91,8 @@ void ExpectAcceptedIndependently(const meshes::ObjectModel& object,
   EXPECT_GE(deepest, -1e-3);
   // Self-collision: no two fingers (or a finger and the palm) overlapping beyond the limit.
   EXPECT_LE(testing::DeepestSelfOverlap(hand, g.q), request.acceptance.max_penetration_m);
+  testing::ExpectEveryTouchingLinkHoldsAContact(object, hand, g,
+                                                request.acceptance.max_surface_distance_m);
   // Quality library on the returned contacts: force closure, and the reported numbers.
   const quality::QualityOptions& q = request.quality;
   quality::WrenchFrame f;

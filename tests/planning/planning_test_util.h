@@ -14,6 +14,7 @@
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
+#include "meshes/object_model.h"
 #include "planning/plan_result.h"
 
 namespace trigrasp::planning::testing {
@@ -118,6 +119,30 @@ inline double DeepestSelfOverlap(const kinematics::HandModel& hand, const Eigen:
     }
   }
   return deepest;
+}
+
+/// Every link carrying a role pad whose hull comes within `touch_m` of the object (the minimum of
+/// the object's signed distance over all of the link's hull samples) holds a contact of `g`.
+inline void ExpectEveryTouchingLinkHoldsAContact(const meshes::ObjectModel& object,
+                                                 const kinematics::HandModel& hand,
+                                                 const PlannedGrasp& g, double touch_m) {
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, g.q, &data, kinematics::FkLevel::kPoses);
+  for (int p = 0; p < kinematics::kNumPads; ++p) {
+    const int link = hand.pad(static_cast<kinematics::PadId>(p)).link;
+    const kinematics::LinkHull& hull = hand.link(link).hull;
+    const Eigen::Isometry3d X_OL = g.X_OH * data.X_HL[link];
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int s = 0; s < hull.samples.cols(); ++s) {
+      nearest = std::min(
+          nearest, object.SignedDistance(X_OL * Eigen::Vector3d(hull.samples.col(s))).distance);
+    }
+    if (nearest > touch_m) continue;
+    const bool held = std::any_of(g.contacts.begin(), g.contacts.end(), [&](const GraspContact& c) {
+      return hand.pad(c.pad).link == link;
+    });
+    EXPECT_TRUE(held) << hand.link(link).name << " touches (" << nearest << " m) without a contact";
+  }
 }
 
 }  // namespace trigrasp::planning::testing

@@ -70,6 +70,7 @@ void ExpectAccepted(const meshes::ObjectModel& object, const kinematics::HandMod
   // No two fingers (or a finger and the palm) overlapping beyond the penetration limit.
   EXPECT_LE(testing::DeepestSelfOverlap(hand, g.q), 1e-3);
   EXPECT_LE(g.max_self_penetration_m, 1e-3);
+  testing::ExpectEveryTouchingLinkHoldsAContact(object, hand, g, 5e-4);
   std::vector<quality::Contact> contacts;
   for (const GraspContact& c : g.contacts) contacts.push_back({c.p_OC, c.nhat_OC});
   quality::WrenchFrame frame;

@@ -45,8 +45,7 @@ nlohmann::json PlannedGraspToJson(const planning::PlannedGrasp& grasp,
     contacts.push_back({{"finger", c.finger},
                         {"link", c.link},
                         {"point", Vec(c.p_OC)},
-                        {"normal", Vec(c.nhat_OC)},
-                        {"planned", c.planned}});
+                        {"normal", Vec(c.nhat_OC)}});
   }
   return {{"type", std::string(taxonomy::GraspTypeName(grasp.type))},
           {"preform", preform},

@@ -111,9 +111,8 @@ TEST(PlanCommandTest, RandomPlannerContractOutput) {
 }
 
 // A palm-supported pinch wrapping an 8 cm ball (optimiser, seed 2): besides the planned tips and
-// palm, each finger's inner link rests on the ball, and each reports its contact ("planned":
-// false, on the ball's surface with its inward normal); the reported quality is `trigrasp quality`
-// on all seven contacts.
+// palm, each finger's inner link rests on the ball, and each reports its contact (on the ball's
+// surface with its inward normal); the reported quality is `trigrasp quality` on all seven.
 TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
   const CommandRun r =
       Trigrasp("plan sphere:0.08 --grasp-type palm_supported_pinch --seed 2 --quiet", "wrap");
@@ -128,12 +127,11 @@ TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
                       {"torque_scale", j["object"]["torque_scale"]}};
   for (const auto& c : g["contacts"]) {
     q["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}});
-    if (c["planned"].get<bool>()) continue;
-    ++touching;
     const std::string link = c["link"].get<std::string>();
-    EXPECT_TRUE(link == "bh_finger_12_link" || link == "bh_finger_22_link" ||
-                link == "bh_finger_32_link")
-        << link;
+    if (link != "bh_finger_12_link" && link != "bh_finger_22_link" && link != "bh_finger_32_link") {
+      continue;  // the preform's tips and palm
+    }
+    ++touching;
     // On the ball (radius 0.08 about the origin) within the surface tolerance, normal inward.
     double r2 = 0, dot = 0;
     for (int k = 0; k < 3; ++k) {

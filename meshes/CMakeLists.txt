@@ -15,6 +15,7 @@ trigrasp_library(meshes
     internal/edges.cc
     internal/embree_scene.cc
     internal/geometry.cc
+    internal/nearest_triangle.cc
     internal/normals.cc
     internal/ply_check.cc
     internal/revolution.cc

@@ -2,9 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <exception>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -20,8 +22,12 @@ struct ObjectModel::Impl {
   std::string source;
   MeshLoadReport report;
   std::optional<Primitive> analytic;
-  std::optional<MeshRayCaster> caster;
-  std::optional<MeshDistanceField> field;
+  // The ray caster and the distance field are built on first use (Queries()): loading, `info` and
+  // fitting never need them. `built` is set (release) once both exist.
+  mutable std::atomic<bool> built{false};
+  mutable std::mutex build_mutex;
+  mutable std::optional<MeshRayCaster> caster;
+  mutable std::optional<MeshDistanceField> field;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double torque_scale = 0;
   Eigen::AlignedBox3d bounds;
@@ -53,7 +59,7 @@ double MaxVertexDistance(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
 
 // The ray caster and the distance field share the mesh; they are independent, so they are built
 // at the same time on two threads when the machine has them (each build is deterministic).
-void BuildQueryStructures(ObjectModel::Impl* impl) {
+void BuildQueryStructures(const ObjectModel::Impl* impl) {
   if (internal::AvailableThreads() > 1) {
     std::exception_ptr error;
     std::thread field([&] {
@@ -75,6 +81,21 @@ void BuildQueryStructures(ObjectModel::Impl* impl) {
   }
   impl->caster.emplace(impl->mesh);
   impl->field.emplace(impl->mesh);
+}
+
+// The implementation with its query structures built (once, by the first caller; a failed build
+// throws and is retried by the next call).
+const ObjectModel::Impl& Queries(const ObjectModel::Impl& impl) {
+  if (!impl.built.load(std::memory_order_acquire)) {
+    const std::lock_guard<std::mutex> lock(impl.build_mutex);
+    if (!impl.built.load(std::memory_order_relaxed)) {
+      impl.caster.reset();
+      impl.field.reset();
+      BuildQueryStructures(&impl);
+      impl.built.store(true, std::memory_order_release);
+    }
+  }
+  return impl;
 }
 
 }  // namespace
@@ -106,7 +127,6 @@ ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source, MeshLoa
   impl->torque_scale = MaxVertexDistance(mesh, impl->center);
   impl->bounds = MeshBounds(mesh);
   impl->mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
-  BuildQueryStructures(impl.get());
   impl->source = std::move(source);
   impl->report = std::move(report);
   return ObjectModel(std::move(impl));
@@ -139,7 +159,6 @@ ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string s
     impl->moments[k] = diag[order[k]];
   }
   if (impl->axes.determinant() < 0) impl->axes.col(2) *= -1;
-  BuildQueryStructures(impl.get());
   impl->source = std::move(source);
   return ObjectModel(std::move(impl));
 }
@@ -156,18 +175,18 @@ double ObjectModel::surface_area() const { return impl_->area; }
 Eigen::Matrix3d ObjectModel::principal_axes() const { return impl_->axes; }
 Eigen::Vector3d ObjectModel::principal_moments() const { return impl_->moments; }
 const std::optional<Primitive>& ObjectModel::analytic() const { return impl_->analytic; }
-const MeshRayCaster& ObjectModel::ray_caster() const { return *impl_->caster; }
-const MeshDistanceField& ObjectModel::distance_field() const { return *impl_->field; }
+const MeshRayCaster& ObjectModel::ray_caster() const { return *Queries(*impl_).caster; }
+const MeshDistanceField& ObjectModel::distance_field() const { return *Queries(*impl_).field; }
 
 std::optional<RayHit> ObjectModel::CastRay(const Eigen::Vector3d& origin,
                                            const Eigen::Vector3d& dir, double t_max) const {
   if (impl_->analytic) return IntersectRay(*impl_->analytic, origin, dir, t_max);
-  return impl_->caster->CastRay(origin, dir, t_max);
+  return Queries(*impl_).caster->CastRay(origin, dir, t_max);
 }
 
 SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ) const {
   if (impl_->analytic) return PrimitiveSignedDistance(*impl_->analytic, p_OQ);
-  return impl_->field->SignedDistance(p_OQ);
+  return Queries(*impl_).field->SignedDistance(p_OQ);
 }
 
 std::string BundledYcbFolder() { return DataDirectory() + "/meshes/data/ycb"; }

@@ -24,8 +24,9 @@ namespace trigrasp::meshes {
 /// center to a mesh vertex; primitives: their circumradius about the geometric centre.
 class ObjectModel {
  public:
-  /// @brief Builds the ray caster (Embree), the distance field and the mass properties.
-  /// The mesh is analysed with AnalyzeMesh() (report()).
+  /// @brief Computes the frame and the mass properties; the ray caster (Embree) and the distance
+  /// field are built once, on the first ray, distance, ray_caster() or distance_field() call
+  /// (thread-safe). The mesh is analysed with AnalyzeMesh() (report()).
   /// @throws std::invalid_argument naming `source` if the mesh is invalid (see ValidateMesh).
   static ObjectModel FromMesh(TriangleMesh mesh, std::string source);
   /// Same, with the report the loader produced (keeps `degenerate_dropped`).

@@ -4,15 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
 #include "meshes/convex_hull.h"
 #include "meshes/internal/geometry.h"
+#include "meshes/internal/nearest_triangle.h"
 #include "meshes/object_model.h"
-#include "meshes/signed_distance.h"
 
 namespace trigrasp::meshes {
 namespace {
@@ -27,7 +26,7 @@ constexpr int kMaxRounds = 12;
 // the hull iff it encloses these).
 struct FitInput {
   TriangleMesh hull;
-  std::optional<MeshDistanceField> hull_field;  // distances to the hull's surface
+  internal::NearestTriangleTree hull_tree;  // distances to the hull's surface
   std::vector<Eigen::Vector3d> points;
   // The points the searches for axes and rotations use: `points`, or every k-th of them when
   // there are more than FitOptions::search_points (the final fits always use all of them).
@@ -134,7 +133,9 @@ void PrepareInput(const TriangleMesh& mesh, const FitOptions& options, FitInput*
   const MeshMassProperties mp = ComputeMassProperties(hull, true);
   in->hull_volume = mp.volume;
   if (!(in->hull_volume > 0)) throw std::invalid_argument("FitPrimitive: the mesh has no volume");
-  in->hull_field.emplace(hull);
+  // Threads only pay off on larger hulls; the tree does not depend on them.
+  in->hull_tree = internal::NearestTriangleTree(
+      hull, hull.num_triangles() >= 20000 ? internal::AvailableThreads() : 1);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia);
   in->pca = eig.eigenvectors();
   // Candidate axes: coordinate axes, principal axes, then the normals of the largest hull faces
@@ -463,7 +464,7 @@ FitCandidate Score(const FitInput& in, const Primitive& p, const FitOptions& opt
   double sum = 0;
   const auto samples = SampleSurface(p, std::max(16, options.surface_samples));
   for (const auto& s : samples) {
-    const double d = in.hull_field->UnsignedDistance(s);
+    const double d = std::sqrt(in.hull_tree.Find(s, std::numeric_limits<double>::infinity()).d2);
     sum += d * d;
   }
   c.rms_distance = std::sqrt(sum / samples.size());

@@ -11,12 +11,13 @@
 
 #include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
+#include "meshes/internal/nearest_triangle.h"
 
 namespace trigrasp::meshes {
 
 struct MeshDistanceField::Impl {
   std::shared_ptr<const TriangleMesh> mesh;
-  internal::AabbTree tree;
+  internal::NearestTriangleTree nearest;
   // Edge pseudo-normal of slot s = 3 t + k (edge from corner k to k + 1): the sum of the unit
   // normals of the triangles using the edge, computed when a query needs it: edge_partner[s] is
   // the other slot of a two-triangle edge, -1 for a boundary edge, or -2 - i for the sum
@@ -24,8 +25,6 @@ struct MeshDistanceField::Impl {
   std::vector<int> edge_partner;
   Eigen::Matrix3Xd many_normals;
   Eigen::Matrix3Xd vertex_normal;  // 3 x V angle-weighted sum
-  // Triangle vertices packed per triangle (cache-friendly): 9 doubles per triangle, tree order.
-  std::vector<double> packed;
   // Vertices that triangles use, in their own tree (for DeepestVertexInside).
   internal::AabbTree vertex_tree;
   std::vector<int> tree_vertex;  // leaf entry -> mesh vertex index
@@ -98,7 +97,7 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
     impl->many_normals.resize(3, static_cast<Eigen::Index>(many.size()));
     for (size_t i = 0; i < many.size(); ++i) impl->many_normals.col(i) = many[i];
   }
-  impl->tree = internal::AabbTree(internal::TriangleBoxes(mesh));
+  impl->nearest = internal::NearestTriangleTree(mesh);
   std::vector<char> used(nv, 0);
   for (int t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
@@ -115,84 +114,19 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
   for (size_t i = 0; i < used_vertices.size(); ++i) {
     impl->tree_vertex[i] = used_vertices[impl->vertex_tree.order()[i]];
   }
-  impl->packed.resize(9 * static_cast<size_t>(nt));
-  const auto& order = impl->tree.order();
-  for (int i = 0; i < nt; ++i) {
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c)
-        impl->packed[9 * i + 3 * k + c] = mesh.vertices(c, mesh.triangles(k, order[i]));
-  }
   impl_ = std::move(impl);
 }
 
-namespace {
-
-struct Nearest {
-  double d2 = std::numeric_limits<double>::infinity();
-  int slot = -1;  // position in tree order
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  internal::TriangleFeature feature = internal::TriangleFeature::kFace;
-};
-
-void FindNearest(const MeshDistanceField::Impl& m, const Eigen::Vector3d& p, Nearest* best) {
-  const auto& nodes = m.tree.nodes();
-  // Stack of (node, squared distance to its box): each box distance is computed once.
-  struct Entry {
-    int node;
-    double d2;
-  };
-  Entry stack[2 * internal::AabbTree::kMaxDepth + 4];
-  int top = 0;
-  stack[top++] = {0, internal::SquaredDistanceToBox(nodes[0].box, p)};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.d2 >= best->d2) continue;
-    const auto& node = nodes[e.node];
-    if (node.left < 0) {
-      for (int i = node.begin; i < node.end; ++i) {
-        const double* q = &m.packed[9 * static_cast<size_t>(i)];
-        internal::TriangleFeature f;
-        const Eigen::Vector3d c = internal::ClosestPointOnTriangle(
-            p, Eigen::Map<const Eigen::Vector3d>(q), Eigen::Map<const Eigen::Vector3d>(q + 3),
-            Eigen::Map<const Eigen::Vector3d>(q + 6), &f);
-        const double d2 = (c - p).squaredNorm();
-        if (d2 < best->d2) {
-          best->d2 = d2;
-          best->slot = i;
-          best->point = c;
-          best->feature = f;
-        }
-      }
-      continue;
-    }
-    // Visit the nearer child first (pushed last).
-    const double dl = internal::SquaredDistanceToBox(nodes[node.left].box, p);
-    const double dr = internal::SquaredDistanceToBox(nodes[node.right].box, p);
-    if (dl < dr) {
-      if (dr < best->d2) stack[top++] = {node.right, dr};
-      stack[top++] = {node.left, dl};
-    } else {
-      if (dl < best->d2) stack[top++] = {node.left, dl};
-      stack[top++] = {node.right, dr};
-    }
-  }
-}
-
-}  // namespace
-
 double MeshDistanceField::UnsignedDistance(const Eigen::Vector3d& p, double upper_bound) const {
-  Nearest best;
-  best.d2 = upper_bound * upper_bound;
-  FindNearest(*impl_, p, &best);
+  const internal::NearestTriangle best = impl_->nearest.Find(p, upper_bound * upper_bound);
   return best.slot < 0 ? upper_bound : std::sqrt(best.d2);
 }
 
 SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
-  Nearest best;
-  FindNearest(m, p, &best);
+  const internal::NearestTriangle best = m.nearest.Find(p, std::numeric_limits<double>::infinity());
   SignedDistanceResult r;
-  const int t = m.tree.order()[best.slot];
+  const int t = m.nearest.tree().order()[best.slot];
   r.triangle = t;
   r.closest_point = best.point;
   Eigen::Vector3d pseudo;

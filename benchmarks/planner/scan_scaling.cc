@@ -235,6 +235,7 @@ Stages MeasureStages(const std::string& path, int repetitions) {
         t = Clock::now();
         const meshes::ObjectModel o =
             meshes::ObjectModel::FromMesh(std::move(mesh), path, std::move(report));
+        o.distance_field();  // builds the query structures (on first use) as planning does
         object.push_back(MsSince(t));
         object_mb.push_back(ResidentMb() - before);
         t = Clock::now();
@@ -402,8 +403,9 @@ int RunScanScaling(int argc, char** argv) {
      << o.repetitions
      << " runs in one forked child per mesh: read = `LoadMesh` without analysis; analysis = "
         "`AnalyzeMesh` (edges, shells, self-intersections); object = `ObjectModel::FromMesh` "
-        "(frame, ray caster, distance field); fit = `FitPrimitive`; object MB = resident growth "
-        "during `FromMesh`. Whole process: `trigrasp info FILE` and `trigrasp plan FILE --seed 1`, "
+        "and its first query (frame, ray caster, distance field); fit = `FitPrimitive`; object MB "
+        "= resident growth during both. Whole process: `trigrasp info FILE` and `trigrasp plan "
+        "FILE --seed 1`, "
         "median wall time and largest peak RSS (`wait4`) of "
      << o.repetitions << " runs; planning = the plan's `stats.plan_ms` (median).\n\n"
      << "| triangles | vertices | read ms | analysis ms | object ms | fit ms | object MB (B/tri) "

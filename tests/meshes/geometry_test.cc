@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
+
+#include "meshes/internal/nearest_triangle.h"
 
 namespace trigrasp::meshes::internal {
 namespace {
@@ -73,6 +77,42 @@ TEST(AabbTreeTest, EqualsTheReferenceBuildForAnyThreadCount) {
         EXPECT_EQ(a.box.min(), b.box.min());
         EXPECT_EQ(a.box.max(), b.box.max());
       }
+    }
+  }
+}
+
+// The tree's nearest-first search against a scan of every triangle: the same squared distance
+// (each candidate is computed by the same ClosestPointOnTriangle, so exactly), and a closest
+// point at that distance; with a bound below the distance, nothing is found.
+TEST(NearestTriangleTreeTest, EqualsTheScanOfEveryTriangle) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TriangleMesh mesh;  // a soup of 300 random triangles
+  mesh.vertices.resize(3, 900);
+  mesh.triangles.resize(3, 300);
+  for (int i = 0; i < 900; ++i) mesh.vertices.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  for (int t = 0; t < 300; ++t)
+    mesh.triangles.col(t) = Eigen::Vector3i(3 * t, 3 * t + 1, 3 * t + 2);
+  for (int threads : {1, 3}) {
+    const NearestTriangleTree tree(mesh, threads);
+    for (int q = 0; q < 200; ++q) {
+      const Eigen::Vector3d p(2 * u(rng), 2 * u(rng), 2 * u(rng));
+      double best = std::numeric_limits<double>::infinity();
+      for (int t = 0; t < 300; ++t) {
+        TriangleFeature f;
+        const Eigen::Vector3d c = ClosestPointOnTriangle(
+            p, mesh.vertices.col(mesh.triangles(0, t)), mesh.vertices.col(mesh.triangles(1, t)),
+            mesh.vertices.col(mesh.triangles(2, t)), &f);
+        best = std::min(best, (c - p).squaredNorm());
+      }
+      const NearestTriangle found = tree.Find(p, std::numeric_limits<double>::infinity());
+      ASSERT_GE(found.slot, 0);
+      EXPECT_EQ(found.d2, best);
+      EXPECT_NEAR((found.point - p).squaredNorm(), best, 1e-14);
+      EXPECT_GE(tree.tree().order()[found.slot], 0);
+      const NearestTriangle bounded = tree.Find(p, 0.5 * best);
+      EXPECT_EQ(bounded.slot, -1);
+      EXPECT_EQ(bounded.d2, 0.5 * best);
     }
   }
 }

@@ -7,6 +7,8 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tests/meshes/test_util.h"
 
@@ -110,6 +112,41 @@ TEST(ObjectModelTest, PrimitiveBackedQueriesAreExact) {
   EXPECT_EQ(hit->triangle, -1);
   // Exact bounds of a sphere.
   EXPECT_TRUE(so.bounds().min().isApprox(c - Eigen::Vector3d::Constant(0.035)));
+}
+
+TEST(ObjectModelTest, FirstQueriesFromSeveralThreadsMatchOwnStructures) {
+  // The query structures are built on first use: threads racing to the first query all get the
+  // answers of a distance field and a ray caster built separately on the same mesh (both are
+  // deterministic, so exactly).
+  const TriangleMesh mesh = Tessellate(Primitive{Sphere{0.04}}, 24);
+  const MeshDistanceField field(mesh);
+  const MeshRayCaster caster(mesh);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 0.05);
+  std::vector<Eigen::Vector3d> points(64);
+  for (auto& p : points) p = Eigen::Vector3d(n(rng), n(rng), n(rng));
+  const ObjectModel object = ObjectModel::FromMesh(mesh, "sphere");
+  std::vector<std::vector<double>> distances(4), hits(4);
+  std::vector<std::thread> pool;
+  for (int k = 0; k < 4; ++k) {
+    pool.emplace_back([&, k] {
+      for (const auto& p : points) {
+        distances[k].push_back(object.SignedDistance(p).distance);
+        const auto hit = object.CastRay(p + Eigen::Vector3d(0.3, 0, 0), -Eigen::Vector3d::UnitX());
+        hits[k].push_back(hit ? hit->t : -1.0);
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  for (int k = 0; k < 4; ++k) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      EXPECT_EQ(distances[k][i], field.SignedDistance(points[i]).distance);
+      const auto hit =
+          caster.CastRay(points[i] + Eigen::Vector3d(0.3, 0, 0), -Eigen::Vector3d::UnitX());
+      EXPECT_EQ(hits[k][i], hit ? hit->t : -1.0);
+    }
+  }
+  EXPECT_EQ(&object.distance_field(), &ObjectModel(object).distance_field());
 }
 
 TEST(ObjectModelTest, PrincipalAxesOfABox) {

@@ -1,0 +1,41 @@
+#pragma once
+// Nearest triangle of a mesh to a point: an AABB tree with the triangles packed in tree order.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "meshes/internal/geometry.h"
+#include "meshes/triangle_mesh.h"
+
+namespace trigrasp::meshes::internal {
+
+/// Result of NearestTriangleTree::Find.
+struct NearestTriangle {
+  double d2 = 0;  ///< squared distance to the closest point.
+  int slot = -1;  ///< position in tree order (tree().order()[slot] is the triangle), -1: none.
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< closest point.
+  TriangleFeature feature = TriangleFeature::kFace;
+};
+
+/// Exact closest point on a triangle mesh by nearest-first traversal of an AABB tree (median
+/// split, see AabbTree). Immutable, allocation-free queries.
+class NearestTriangleTree {
+ public:
+  NearestTriangleTree() = default;
+  /// The tree over the mesh's triangles; `threads` builds subtrees in parallel (same tree).
+  explicit NearestTriangleTree(const TriangleMesh& mesh, int threads = 1);
+
+  /// The closest point of the mesh to p if it is closer than sqrt(max_d2) (else slot = -1 and
+  /// d2 = max_d2).
+  NearestTriangle Find(const Eigen::Vector3d& p, double max_d2) const;
+
+  /// The tree (order() maps tree slots to triangles).
+  const AabbTree& tree() const { return tree_; }
+
+ private:
+  AabbTree tree_;
+  // Triangle vertices packed per triangle (cache-friendly): 9 doubles per triangle, tree order.
+  std::vector<double> packed_;
+};
+
+}  // namespace trigrasp::meshes::internal

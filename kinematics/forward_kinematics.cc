@@ -10,6 +10,29 @@ namespace trigrasp::kinematics {
 
 namespace {
 
+void PadJacobiansImpl(const HandModel& model, HandData* data) {
+  const int nd = model.num_dofs();
+  const auto& joint_dof = model.joint_dof();
+  const auto& joint_mult = model.joint_multiplier();
+  for (int p = 0; p < model.num_pads(); ++p) {
+    PadKinematics& k = data->pads[p];
+    k.Jp_q.setZero(3, nd);
+    k.Jn_q.setZero(3, nd);
+    for (int j : model.ancestor_joints(model.pad(p).link)) {
+      const Eigen::Vector3d& a = data->axis_H[j];
+      const int d = joint_dof[j];
+      const double m = joint_mult[j];
+      if (model.link(model.joint_link(j)).joint_type == JointType::kRevolute) {
+        k.Jp_q.col(d) += m * a.cross(k.p_HP - data->origin_H[j]);
+        k.Jn_q.col(d) += m * a.cross(k.nhat_HP);
+      } else {
+        k.Jp_q.col(d) += m * a;
+      }
+    }
+  }
+  data->jacobians_valid = true;
+}
+
 template <typename QVector>
 void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* data,
                            FkLevel level) {
@@ -59,22 +82,9 @@ void ForwardKinematicsImpl(const HandModel& model, const QVector& q, HandData* d
     const Eigen::Isometry3d& X = data->X_HL[pad.link];
     k.p_HP = X * pad.p_LP;
     k.nhat_HP = X.linear() * pad.nhat_LP;
-    if (level != FkLevel::kPadJacobians) continue;
-    k.Jp_q.setZero(3, nd);
-    k.Jn_q.setZero(3, nd);
-    for (int j : model.ancestor_joints(pad.link)) {
-      const Eigen::Vector3d& a = data->axis_H[j];
-      const int d = joint_dof[j];
-      const double m = joint_mult[j];
-      if (model.link(model.joint_link(j)).joint_type == JointType::kRevolute) {
-        k.Jp_q.col(d) += m * a.cross(k.p_HP - data->origin_H[j]);
-        k.Jn_q.col(d) += m * a.cross(k.nhat_HP);
-      } else {
-        k.Jp_q.col(d) += m * a;
-      }
-    }
   }
-  data->jacobians_valid = level == FkLevel::kPadJacobians;
+  data->jacobians_valid = false;
+  if (level == FkLevel::kPadJacobians) PadJacobiansImpl(model, data);
 }
 
 }  // namespace
@@ -96,6 +106,16 @@ HandData::HandData(const HandModel& model)
 void ForwardKinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                        HandData* data, FkLevel level) {
   ForwardKinematicsImpl(model, q, data, level);
+}
+
+void PadJacobians(const HandModel& model, HandData* data) {
+  if (data == nullptr) throw std::invalid_argument("PadJacobians: data is null");
+  if (data->num_dofs != model.num_dofs() ||
+      static_cast<int>(data->pads.size()) != model.num_pads() ||
+      static_cast<int>(data->axis_H.size()) != model.num_joints()) {
+    throw std::invalid_argument("PadJacobians: data was sized for another hand");
+  }
+  PadJacobiansImpl(model, data);
 }
 
 Eigen::Isometry3d ApplyWristTwist(const Eigen::Isometry3d& X_OH,

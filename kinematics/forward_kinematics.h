@@ -27,6 +27,13 @@ enum class FkLevel {
 void ForwardKinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                        HandData* data, FkLevel level = FkLevel::kPadJacobians);
 
+/// The pad Jacobians of FkLevel::kPadJacobians from the poses in `data` (filled by
+/// ForwardKinematics at any level): FK at kPoses followed by this equals FK at kPadJacobians, so a
+/// caller that needs the Jacobians of only some configurations computes them for those. No
+/// allocation.
+/// @throws std::invalid_argument if data is null or was sized for another hand.
+void PadJacobians(const HandModel& model, HandData* data);
+
 /// Wrist-pose twist parametrisation used by every wrist Jacobian of this library:
 /// xi = [dt; dphi] in R^6, both in the object frame O, acting as
 ///   X_OH(xi) = { R = Exp(dphi) * R_OH,  t = t_OH + dt },

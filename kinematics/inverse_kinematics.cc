@@ -25,14 +25,16 @@ using RVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxResiduals, 1>;
 struct Workspace {
   JMatrix J[2];  // current / trial, swapped by index on acceptance
   RVector r[2];
-  HMatrix H, A;
-  XVector g, dx;
+  HMatrix H, A;   // J^T J at the current point (kept while steps are rejected), damped system
+  XVector g0, g;  // J^T r at the current point, and with the active set removed
+  XVector dx;
   Eigen::LDLT<HMatrix> ldlt;
   PadInObject pad;
 };
 
-/// Residual (and, if J != nullptr, its Jacobian) of every target for the FK in `data`.
-/// Returns the largest point residual; *max_normal_rad gets the largest normal angle error.
+/// Residual (and, if J != nullptr, its Jacobian) of every target for the FK in `data` (with pad
+/// Jacobians when J != nullptr, poses suffice otherwise). Returns the largest point residual;
+/// *max_normal_rad gets the largest normal angle error.
 double Evaluate(const HandModel& model, const HandData& data, const Eigen::Isometry3d& X_OH,
                 const std::vector<IkTarget>& targets, const IkOptions& options, PadInObject* pad,
                 RVector* r, JMatrix* J, double* max_normal_rad) {
@@ -40,7 +42,14 @@ double Evaluate(const HandModel& model, const HandData& data, const Eigen::Isome
   double max_point = 0, max_normal = 0;
   int row = 0;
   for (const IkTarget& t : targets) {
-    PadInObjectFrame(model, data, X_OH, t.pad, pad);
+    if (J) {
+      PadInObjectFrame(model, data, X_OH, t.pad, pad);
+    } else {
+      // The same expressions as PadInObjectFrame, without its Jacobians.
+      const PadKinematics& k = data.pads[static_cast<int>(t.pad)];
+      pad->p_OP = X_OH * k.p_HP;
+      pad->nhat_OP = X_OH.linear() * k.nhat_HP;
+    }
     r->segment<3>(row) = pad->p_OP - t.p_O;
     max_point = std::max(max_point, r->segment<3>(row).norm());
     if (J) {
@@ -96,14 +105,19 @@ StartResult SolveFrom(const HandModel& model, const std::vector<IkTarget>& targe
   s.cost = 0.5 * ws->r[c].squaredNorm();
   double lambda = -1;
   DofVector q_trial(nd);
+  bool moved = true;  // the current point changed: J^T J and J^T r need recomputing
   for (int it = 0; it < options.max_iterations; ++it) {
     if (s.max_point <= options.tolerance_m &&
         s.max_normal * options.normal_weight_m <= options.tolerance_m) {
       break;
     }
     ++s.iterations;
-    ws->H.noalias() = ws->J[c].transpose() * ws->J[c];
-    ws->g.noalias() = ws->J[c].transpose() * ws->r[c];
+    if (moved) {
+      ws->H.noalias() = ws->J[c].transpose() * ws->J[c];
+      ws->g0.noalias() = ws->J[c].transpose() * ws->r[c];
+      moved = false;
+    }
+    ws->g = ws->g0;
     const double mean_diag = ws->H.diagonal().mean();
     if (!(mean_diag > 0)) break;  // no target depends on any variable
     if (lambda < 0) lambda = options.initial_damping;
@@ -134,12 +148,18 @@ StartResult SolveFrom(const HandModel& model, const std::vector<IkTarget>& targe
     // Trial step.
     const Eigen::Isometry3d X_trial = ApplyWristTwist(s.X_OH, ws->dx.head<6>().eval());
     for (int d = 0; d < nd; ++d) q_trial[d] = std::clamp(s.q[d] + ws->dx[6 + d], lo[d], hi[d]);
-    ForwardKinematics(model, q_trial, data);
+    // The trial's residual needs poses only; its Jacobian is computed once the step is taken.
+    ForwardKinematics(model, q_trial, data, FkLevel::kPoses);
     double trial_normal = 0;
     const double trial_point = Evaluate(model, *data, X_trial, targets, options, &ws->pad,
-                                        &ws->r[1 - c], &ws->J[1 - c], &trial_normal);
+                                        &ws->r[1 - c], nullptr, &trial_normal);
     const double trial_cost = 0.5 * ws->r[1 - c].squaredNorm();
     if (trial_cost < s.cost) {
+      PadJacobians(model, data);
+      double unused = 0;
+      Evaluate(model, *data, X_trial, targets, options, &ws->pad, &ws->r[1 - c], &ws->J[1 - c],
+               &unused);
+      moved = true;
       s.X_OH = X_trial;
       s.q = q_trial;
       s.cost = trial_cost;

@@ -221,6 +221,34 @@ TEST(ForwardKinematics, PointJacobianAgreesWithPadJacobian) {
   }
 }
 
+// FK at kPoses then PadJacobians runs the same arithmetic as FK at kPadJacobians: the Jacobians
+// are equal bit for bit, over random configurations of every bundled three-fingered hand.
+TEST(ForwardKinematics, PadJacobiansAfterPosesEqualFullLevel) {
+  for (const char* name : {"barrett8", "bh282", "bh280"}) {
+    const HandModel m = LoadHand(name);
+    HandData full(m), split(m);
+    std::mt19937_64 rng(11);
+    for (int t = 0; t < 10; ++t) {
+      Eigen::VectorXd q(m.num_dofs());
+      for (int i = 0; i < q.size(); ++i) {
+        q[i] = std::uniform_real_distribution<double>(m.q_lower()[i], m.q_upper()[i])(rng);
+      }
+      ForwardKinematics(m, q, &full);
+      ForwardKinematics(m, q, &split, FkLevel::kPoses);
+      EXPECT_FALSE(split.jacobians_valid);
+      PadJacobians(m, &split);
+      EXPECT_TRUE(split.jacobians_valid);
+      for (int p = 0; p < kNumPads; ++p) {
+        EXPECT_EQ(split.pads[p].Jp_q, full.pads[p].Jp_q) << name << " pad " << p;
+        EXPECT_EQ(split.pads[p].Jn_q, full.pads[p].Jn_q) << name << " pad " << p;
+      }
+    }
+    HandData other(LoadHand(std::string(name) == "barrett8" ? "bh282" : "barrett8"));
+    EXPECT_THROW(PadJacobians(m, &other), std::invalid_argument);
+    EXPECT_THROW(PadJacobians(m, nullptr), std::invalid_argument);
+  }
+}
+
 TEST(ForwardKinematics, RejectsWrongSizes) {
   const HandModel m = LoadHand("bh282");
   HandData d(m);

@@ -174,20 +174,29 @@ namespace {
 // Upper bound on the depth, min_f -(n_f . p_S + d_f), of any point of `box` (frame O): per plane,
 // the box's deepest point behind it, computed from the box centre and half extents (with a margin
 // of 1e-9 of the terms, far above their round-off, so that the bound is never below a computed
-// depth). Stops as soon as a plane leaves it at or below `floor`.
+// depth). Stops as soon as a plane leaves it at or below `floor`: plane *hint first (the plane
+// that cut the last box or vertex; neighbouring boxes are mostly cut by the same face), then all
+// in order, updating *hint. Either way a value at or below `floor` is returned exactly when the
+// minimum over all planes is, and that minimum itself when it is above `floor`: the hint changes
+// the cost, not the answer.
 double DepthBound(const Eigen::AlignedBox3d& box, const Eigen::Matrix4Xd& planes_S,
-                  const Eigen::Isometry3d& X_SO, double floor) {
+                  const Eigen::Isometry3d& X_SO, double floor, int* hint) {
   const Eigen::Vector3d c_S = X_SO * box.center();
   const Eigen::Vector3d h = 0.5 * box.sizes();
   const Eigen::Matrix3d& R = X_SO.linear();
-  double bound = std::numeric_limits<double>::infinity();
-  for (int f = 0; f < planes_S.cols() && bound > floor; ++f) {
+  auto plane_bound = [&](int f) {
     const Eigen::Vector3d n = planes_S.col(f).head<3>();
     const double centre = n.dot(c_S) + planes_S(3, f);
     const double spread = std::abs(n.dot(R.col(0))) * h.x() + std::abs(n.dot(R.col(1))) * h.y() +
                           std::abs(n.dot(R.col(2))) * h.z();
     const double margin = 1e-9 * (std::abs(centre) + std::abs(planes_S(3, f)) + spread) + 1e-15;
-    bound = std::min(bound, spread - centre + margin);
+    return spread - centre + margin;
+  };
+  if (const double b = plane_bound(*hint); b <= floor) return b;
+  double bound = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < planes_S.cols() && bound > floor; ++f) {
+    bound = std::min(bound, plane_bound(f));
+    if (bound <= floor) *hint = f;
   }
   return bound;
 }
@@ -208,6 +217,7 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
   // of visiting every leaf that meets bounds_O, right subtree first, keeping the first strictly
   // deepest vertex: ties are broken by that order (larger leaf begin first, then leaf order).
   int best_leaf_begin = -1, best_entry = -1;
+  int hint = 0;  // the face that cut the last box or vertex (see DepthBound)
   struct Entry {
     int node;
     double bound;
@@ -221,8 +231,8 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
     const internal::AabbTree::Node& node = nodes[e.node];
     if (!node.box.intersects(bounds_O)) continue;
     if (node.left >= 0) {
-      const double bl = DepthBound(nodes[node.left].box, planes_S, X_SO, best.depth);
-      const double br = DepthBound(nodes[node.right].box, planes_S, X_SO, best.depth);
+      const double bl = DepthBound(nodes[node.left].box, planes_S, X_SO, best.depth, &hint);
+      const double br = DepthBound(nodes[node.right].box, planes_S, X_SO, best.depth, &hint);
       // The more promising child is visited first (pushed last).
       if (bl >= br) {
         if (br >= best.depth) stack[top++] = {node.right, br};
@@ -236,14 +246,18 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
     for (int i = node.begin; i < node.end; ++i) {
       const int v = m.tree_vertex[i];
       const Eigen::Vector3d p_S = X_SO * m.mesh->vertices.col(v);
+      auto behind = [&](int f) { return -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f)); };
+      // The hint face alone often shows the vertex is shallower than the best (depth <= behind).
+      if (behind(hint) < best.depth) continue;
       // Depth = min over faces of the distance behind the face; stop at the first face that
       // leaves it shallower than the best so far.
       double depth = std::numeric_limits<double>::infinity();
       int plane = -1;
       for (int f = 0; f < planes_S.cols() && depth >= best.depth; ++f) {
-        const double behind = -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f));
-        if (behind < depth) depth = behind, plane = f;
+        const double b = behind(f);
+        if (b < depth) depth = b, plane = f;
       }
+      if (depth < best.depth) hint = plane;
       const bool earlier = best_entry < 0 || node.begin > best_leaf_begin ||
                            (node.begin == best_leaf_begin && i < best_entry);
       if (depth > best.depth || (depth == best.depth && best_entry >= 0 && earlier)) {

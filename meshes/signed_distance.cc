@@ -171,16 +171,37 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
 
 namespace {
 
+// The faces of a polytope that bound it in the 14 directions of a 14-DOP (the axes and the cube
+// diagonals of its frame): the face whose outward normal is nearest each direction. Enough faces
+// to cut most boxes outside the polytope, far fewer than a hull has.
+constexpr int kCutFaces = 14;
+std::array<int, kCutFaces> CutFaces(const Eigen::Matrix4Xd& planes_S) {
+  static constexpr double kDirections[kCutFaces][3] = {
+      {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+      {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+  std::array<int, kCutFaces> faces{};
+  for (int k = 0; k < kCutFaces; ++k) {
+    const Eigen::Vector3d dir(kDirections[k][0], kDirections[k][1], kDirections[k][2]);
+    double best = -std::numeric_limits<double>::infinity();
+    for (int f = 0; f < planes_S.cols(); ++f) {
+      const double c = planes_S.col(f).head<3>().dot(dir);
+      if (c > best) best = c, faces[k] = f;
+    }
+  }
+  return faces;
+}
+
 // Upper bound on the depth, min_f -(n_f . p_S + d_f), of any point of `box` (frame O): per plane,
 // the box's deepest point behind it, computed from the box centre and half extents (with a margin
 // of 1e-9 of the terms, far above their round-off, so that the bound is never below a computed
-// depth). Stops as soon as a plane leaves it at or below `floor`: plane *hint first (the plane
-// that cut the last box or vertex; neighbouring boxes are mostly cut by the same face), then all
-// in order, updating *hint. Either way a value at or below `floor` is returned exactly when the
-// minimum over all planes is, and that minimum itself when it is above `floor`: the hint changes
-// the cost, not the answer.
+// depth), minimised over face *hint (the face that cut the last box or vertex: neighbouring boxes
+// are mostly cut by the same one) and the cut faces. The minimum over some faces bounds the depth
+// from above as the minimum over all does, so the search stays exact; a box that only other faces
+// cut is descended into instead of pruned. Stops at the first face that leaves the bound at or
+// below `floor`, and makes it the hint.
 double DepthBound(const Eigen::AlignedBox3d& box, const Eigen::Matrix4Xd& planes_S,
-                  const Eigen::Isometry3d& X_SO, double floor, int* hint) {
+                  const Eigen::Isometry3d& X_SO, double floor,
+                  const std::array<int, kCutFaces>& cut, int* hint) {
   const Eigen::Vector3d c_S = X_SO * box.center();
   const Eigen::Vector3d h = 0.5 * box.sizes();
   const Eigen::Matrix3d& R = X_SO.linear();
@@ -192,11 +213,10 @@ double DepthBound(const Eigen::AlignedBox3d& box, const Eigen::Matrix4Xd& planes
     const double margin = 1e-9 * (std::abs(centre) + std::abs(planes_S(3, f)) + spread) + 1e-15;
     return spread - centre + margin;
   };
-  if (const double b = plane_bound(*hint); b <= floor) return b;
-  double bound = std::numeric_limits<double>::infinity();
-  for (int f = 0; f < planes_S.cols() && bound > floor; ++f) {
-    bound = std::min(bound, plane_bound(f));
-    if (bound <= floor) *hint = f;
+  double bound = plane_bound(*hint);
+  for (int k = 0; k < kCutFaces && bound > floor; ++k) {
+    bound = std::min(bound, plane_bound(cut[k]));
+    if (bound <= floor) *hint = cut[k];
   }
   return bound;
 }
@@ -218,6 +238,7 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
   // deepest vertex: ties are broken by that order (larger leaf begin first, then leaf order).
   int best_leaf_begin = -1, best_entry = -1;
   int hint = 0;  // the face that cut the last box or vertex (see DepthBound)
+  const std::array<int, kCutFaces> cut = CutFaces(planes_S);
   struct Entry {
     int node;
     double bound;
@@ -231,8 +252,8 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
     const internal::AabbTree::Node& node = nodes[e.node];
     if (!node.box.intersects(bounds_O)) continue;
     if (node.left >= 0) {
-      const double bl = DepthBound(nodes[node.left].box, planes_S, X_SO, best.depth, &hint);
-      const double br = DepthBound(nodes[node.right].box, planes_S, X_SO, best.depth, &hint);
+      const double bl = DepthBound(nodes[node.left].box, planes_S, X_SO, best.depth, cut, &hint);
+      const double br = DepthBound(nodes[node.right].box, planes_S, X_SO, best.depth, cut, &hint);
       // The more promising child is visited first (pushed last).
       if (bl >= br) {
         if (br >= best.depth) stack[top++] = {node.right, br};

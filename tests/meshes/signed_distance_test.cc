@@ -76,10 +76,11 @@ Eigen::Matrix4Xd FacePlanes(const TriangleMesh& hull) {
   return planes;
 }
 
-// Random hulls (30 points in a 2.5 cm ball around a random scan vertex) at random poses against
-// the mug, whose rim and handle are the thin features this query exists for: the tree search
-// returns exactly the brute-force maximum over every vertex of the minimum over the planes
-// (same arithmetic, so equal to the last bit), and min_depth only hides shallower answers.
+// Random hulls (30 or 300 points in a 2.5 cm ball around a random scan vertex; the larger ones
+// have hundreds of faces, as link hulls do, far more than the search prunes boxes with) at random
+// poses against the mug, whose rim and handle are the thin features this query exists for: the
+// tree search returns exactly the brute-force maximum over every vertex of the minimum over the
+// planes (same arithmetic, so equal to the last bit), and min_depth only hides shallower answers.
 TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {
   const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
   const MeshDistanceField field(mesh);
@@ -93,11 +94,12 @@ TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {
   int inside = 0;
   const int trials = 60;
   for (int trial = 0; trial < trials; ++trial) {
+    const int num_points = trial % 2 == 0 ? 30 : 300;
     const Eigen::Isometry3d X_OS = testing::RandomPose(rng);
     const Eigen::Vector3d centre_O =
         mesh.vertices.col(std::uniform_int_distribution<int>(0, mesh.num_vertices() - 1)(rng));
-    Eigen::Matrix3Xd points_S(3, 30);
-    for (int k = 0; k < 30; ++k) {  // uniform in the ball
+    Eigen::Matrix3Xd points_S(3, num_points);
+    for (int k = 0; k < num_points; ++k) {  // uniform in the ball
       const Eigen::Vector3d unit = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
       points_S.col(k) = X_OS.inverse() * centre_O + 0.025 * std::cbrt(u01(rng)) * unit;
     }

@@ -2,22 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_collision.h"
+#include "planning/internal/plan_messages.h"
 
 namespace trigrasp::planning {
 namespace {
 
-std::string Mm(double metres) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3f mm", metres * 1e3);
-  return buf;
-}
+using internal::Mm;
 
 // Signed distance of p_O to the hull of the link carrying `pad` where the nearest hull feature is
 // a facet (the largest facet-plane distance; a lower bound of it near edges and corners).

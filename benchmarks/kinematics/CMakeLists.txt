@@ -5,6 +5,5 @@ if(TRIGRASP_WITH_MUJOCO)
   add_executable(hands_benchmark hands_benchmark.cc)
   target_include_directories(hands_benchmark PRIVATE ${TRIGRASP_SOURCE_ROOT})
   target_link_libraries(hands_benchmark PRIVATE trigrasp::planning trigrasp::physics
-                        trigrasp::json CLI11::CLI11)
-  target_compile_definitions(hands_benchmark PRIVATE TRIGRASP_SOURCE_DIR="${TRIGRASP_SOURCE_ROOT}")
+                        trigrasp::json trigrasp_bench_common CLI11::CLI11)
 endif()

@@ -7,26 +7,17 @@
 //   hands_benchmark [--hands barrett8,sdh,...] [--record=benchmarks/results/hands.md]
 //                   [--csv hands.csv] [--time-limit-ms 0] [--seed 1] [--no-physics] [--smoke]
 
-#include <sys/utsname.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <ctime>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "benchmarks/planning/bench_common.h"
 #include "json/output.h"
 #include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
@@ -37,11 +28,8 @@
 namespace trigrasp {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct ObjectCase {
-  std::string source, name, klass;  // klass: primitive, procedural, ycb
-};
+using benchmarks::Median;
+using benchmarks::ObjectCase;
 
 struct Run {
   std::string hand, object, klass, status, type, message;
@@ -51,96 +39,21 @@ struct Run {
   std::string failed_phase;
 };
 
+std::string Num(double x) { return benchmarks::Num(x, 3); }
+
+// The planners' training objects, with boxes, spheres, cylinders and cones counted together as
+// "primitive".
 std::vector<ObjectCase> Objects(bool smoke) {
-  std::vector<ObjectCase> v;
-  if (smoke)
+  if (smoke) {
     return {{"box:0.06,0.04,0.2", "box:0.06,0.04,0.2", "primitive"},
             {"sphere:0.04", "sphere:0.04", "primitive"}};
-  for (const char* s :
-       {"box:0.06,0.04,0.2", "box:0.05,0.05,0.05", "box:0.08,0.06,0.12", "sphere:0.03",
-        "sphere:0.04", "sphere:0.05", "cylinder:0.025,0.1", "cylinder:0.03,0.12",
-        "cylinder:0.04,0.15", "cone:0.04,0.01,0.15", "cone:0.05,0.02,0.1"}) {
-    v.push_back({s, s, "primitive"});
   }
-  v.push_back({"cup", "cup", "procedural"});
-  v.push_back({"flask", "flask", "procedural"});
-  std::vector<std::string> ycb;
-  for (const auto& e : fs::directory_iterator(meshes::BundledYcbFolder())) {
-    if (e.path().extension() == ".obj") ycb.push_back(e.path().string());
+  std::vector<ObjectCase> v = benchmarks::TrainingObjects();
+  for (ObjectCase& c : v) {
+    if (c.klass != "procedural" && c.klass != "ycb") c.klass = "primitive";
   }
-  std::sort(ycb.begin(), ycb.end());
-  for (const std::string& p : ycb) v.push_back({p, fs::path(p).stem().string(), "ycb"});
   return v;
 }
-
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string Num(double x, int precision = 3) {
-  if (std::isnan(x)) return "";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(precision) << x;
-  return s.str();
-}
-
-// First line of a shell command's output ("" when it fails).
-std::string CommandLine(const std::string& command) {
-  std::string out;
-  if (FILE* f = popen(command.c_str(), "r")) {
-    char buf[256];
-    if (fgets(buf, sizeof buf, f)) out = buf;
-    pclose(f);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-// The checkout the binary was built from: short hash, "+dirty" with uncommitted changes.
-std::string SourceCommit() {
-  const std::string git = "git -C '" + std::string(TRIGRASP_SOURCE_DIR) + "' ";
-  std::string hash = CommandLine(git + "rev-parse --short HEAD 2>/dev/null");
-  if (hash.empty()) return "unknown";
-  if (!CommandLine(git + "status --porcelain --untracked-files=no 2>/dev/null").empty()) {
-    hash += "+dirty";
-  }
-  return hash;
-}
-
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-  return buf;
-}
-
-std::string LoadAverage() {
-  double load[3] = {0, 0, 0};
-  if (getloadavg(load, 3) != 3) return "unknown";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(2) << load[0] << " " << load[1] << " " << load[2];
-  return s.str();
-}
-
-std::string Machine() {
-  std::string cpu = CommandLine("grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2");
-  cpu.erase(0, cpu.find_first_not_of(' '));
-  utsname u{};
-  const std::string os =
-      uname(&u) == 0 ? std::string(u.sysname) + " " + u.release + " " + u.machine : "unknown";
-  return (cpu.empty() ? std::string("unknown CPU") : cpu) + ", " +
-         std::to_string(std::thread::hardware_concurrency()) + " hardware threads, " + os;
-}
-
-// What the summary says about the run itself.
-struct RunInfo {
-  std::string command, commit, machine, start, end, load_start, load_end;
-};
 
 Run PlanOne(const kinematics::HandModel& hand, const ObjectCase& c, double time_limit_ms,
             std::uint64_t seed, bool physics) {
@@ -174,14 +87,10 @@ Run PlanOne(const kinematics::HandModel& hand, const ObjectCase& c, double time_
 }
 
 std::string Summary(const std::vector<std::string>& hands, const std::vector<Run>& runs,
-                    const RunInfo& info) {
+                    const std::string& header) {
   std::ostringstream md;
   md << "# Hands benchmark\n\n"
-     << "- command: `" << info.command << "`\n"
-     << "- commit: " << info.commit << "\n"
-     << "- machine: " << info.machine << "\n"
-     << "- run: " << info.start << " to " << info.end << "; load average (1, 5, 15 min) "
-     << info.load_start << " at the start, " << info.load_end << " at the end\n\n"
+     << header << "- finished: " << benchmarks::LoadAverage() << "\n\n"
      << "One optimiser plan per (hand, object), default settings; every accepted grasp replayed "
         "in MuJoCo (the `trigrasp validate` protocol: 1 g pushes in six directions). Time = the "
         "plan's wall time; ratio = median over the objects both hands accepted of this hand's "
@@ -217,9 +126,8 @@ std::string Summary(const std::vector<std::string>& hands, const std::vector<Run
     };
     md << "| " << h << " | " << frac("ycb") << " | " << frac("primitive") << " | "
        << frac("procedural") << " | " << held << "/" << validated << " ("
-       << Num(validated ? 100.0 * held / validated : std::nan(""), 3) << " %) | "
-       << Num(Median(times)) << " | " << Num(Median(firsts)) << " | " << Num(Median(ratios))
-       << " |\n";
+       << Num(validated ? 100.0 * held / validated : std::nan("")) << " %) | " << Num(Median(times))
+       << " | " << Num(Median(firsts)) << " | " << Num(Median(ratios)) << " |\n";
   }
   md << "\n## Per object\n\n| hand | object | status | type | J | time [ms] | first [ms] | "
         "physics | message |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -255,11 +163,7 @@ int Main(int argc, char** argv) {
     std::stringstream s(hand_list);
     for (std::string h; std::getline(s, h, ',');) hands.push_back(h);
   }
-  RunInfo info;
-  info.commit = SourceCommit();
-  info.machine = Machine();
-  info.start = UtcNow();
-  info.load_start = LoadAverage();
+  const std::string header = benchmarks::RunHeader(argc, argv);
   std::vector<Run> runs;
   std::vector<std::string> names;
   for (const std::string& h : hands) {
@@ -272,12 +176,7 @@ int Main(int argc, char** argv) {
                 << (r.validated ? (r.held ? " held" : " dropped") : "") << "\n";
     }
   }
-  info.end = UtcNow();
-  info.load_end = LoadAverage();
-  std::ostringstream command;
-  for (int i = 0; i < argc; ++i) command << (i ? " " : "") << (i ? argv[i] : "hands_benchmark");
-  info.command = command.str();
-  const std::string md = Summary(names, runs, info);
+  const std::string md = Summary(names, runs, header);
   if (out.empty()) {
     std::cout << md;
   } else {
@@ -288,8 +187,9 @@ int Main(int argc, char** argv) {
     s << "hand,object,class,status,type,J,time_ms,first_ms,validated,held,failed_phase\n";
     for (const Run& r : runs) {
       s << r.hand << "," << r.object << "," << r.klass << "," << r.status << "," << r.type << ","
-        << Num(r.J, 6) << "," << Num(r.time_ms, 6) << "," << Num(r.first_ms, 6) << ","
-        << r.validated << "," << r.held << "," << r.failed_phase << "\n";
+        << benchmarks::Num(r.J, 6) << "," << benchmarks::Num(r.time_ms, 6) << ","
+        << benchmarks::Num(r.first_ms, 6) << "," << r.validated << "," << r.held << ","
+        << r.failed_phase << "\n";
     }
     json::WriteFileAtomically(csv, s.str());
   }

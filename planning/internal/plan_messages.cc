@@ -48,6 +48,12 @@ std::string AcceptedMessage(taxonomy::GraspType type, double J, long evaluations
   return GraspTypeProse(type) + " grasp accepted (J = " + j + after;
 }
 
+std::string Mm(double metres) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3f mm", metres * 1e3);
+  return buf;
+}
+
 std::string UnreachableMessage(const std::string& last_failure) {
   std::string m =
       "force-closure contacts were found, but no placement of the hand on them passed the "
@@ -55,16 +61,6 @@ std::string UnreachableMessage(const std::string& last_failure) {
   if (!last_failure.empty()) m += " (last attempt: " + last_failure + ")";
   return m;
 }
-
-namespace {
-
-std::string Mm(double metres) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.3f mm", metres * 1e3);
-  return buf;
-}
-
-}  // namespace
 
 std::string ViolationSentence(const AcceptanceReport& report, const AcceptanceOptions& options,
                               const kinematics::HandModel& hand, const Eigen::VectorXd& q,

@@ -21,6 +21,9 @@ std::string GraspTypeProse(taxonomy::GraspType type);
 /// the object".
 std::string PreformFailureSentence(taxonomy::PreformStatus status);
 
+/// A length in millimetres with three decimals: 0.0123 -> "12.300 mm".
+std::string Mm(double metres);
+
 /// "1 quality evaluation", "12 quality evaluations".
 std::string QualityEvaluations(long n);
 

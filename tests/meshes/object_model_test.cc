@@ -114,7 +114,7 @@ TEST(ObjectModelTest, PrimitiveBackedQueriesAreExact) {
   EXPECT_TRUE(so.bounds().min().isApprox(c - Eigen::Vector3d::Constant(0.035)));
 }
 
-TEST(ObjectModelTest, FirstQueriesFromSeveralThreadsMatchOwnStructures) {
+TEST(ObjectModelConcurrency, FirstQueriesFromSeveralThreadsMatchOwnStructures) {
   // The query structures are built on first use: threads racing to the first query all get the
   // answers of a distance field and a ray caster built separately on the same mesh (both are
   // deterministic, so exactly).

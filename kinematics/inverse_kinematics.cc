@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -106,6 +107,8 @@ StartResult SolveFrom(const HandModel& model, const std::vector<IkTarget>& targe
   double lambda = -1;
   DofVector q_trial(nd);
   bool moved = true;  // the current point changed: J^T J and J^T r need recomputing
+  std::array<double, kIkStallWindow> cost_before{};  // before each of the last taken steps, cyclic
+  int taken = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
     if (s.max_point <= options.tolerance_m &&
         s.max_normal * options.normal_weight_m <= options.tolerance_m) {
@@ -155,11 +158,8 @@ StartResult SolveFrom(const HandModel& model, const std::vector<IkTarget>& targe
                                         &ws->r[1 - c], nullptr, &trial_normal);
     const double trial_cost = 0.5 * ws->r[1 - c].squaredNorm();
     if (trial_cost < s.cost) {
-      PadJacobians(model, data);
-      double unused = 0;
-      Evaluate(model, *data, X_trial, targets, options, &ws->pad, &ws->r[1 - c], &ws->J[1 - c],
-               &unused);
-      moved = true;
+      cost_before[taken % kIkStallWindow] = s.cost;
+      ++taken;
       s.X_OH = X_trial;
       s.q = q_trial;
       s.cost = trial_cost;
@@ -167,6 +167,16 @@ StartResult SolveFrom(const HandModel& model, const std::vector<IkTarget>& targe
       s.max_normal = trial_normal;
       c = 1 - c;
       lambda = std::max(lambda / 3, 1e-12);
+      // Stalled: the last kIkStallWindow taken steps together gained a negligible fraction.
+      const double window_start = cost_before[taken % kIkStallWindow];
+      if (options.stall_decrease > 0 && taken >= kIkStallWindow &&
+          window_start - s.cost <= options.stall_decrease * window_start) {
+        break;
+      }
+      PadJacobians(model, data);
+      double unused = 0;
+      Evaluate(model, *data, s.X_OH, targets, options, &ws->pad, &ws->r[c], &ws->J[c], &unused);
+      moved = true;
     } else {
       lambda *= 4;
       if (lambda > 1e10) break;
@@ -193,6 +203,8 @@ bool IkOptions::IsValid(std::string* error) const {
     return fail("initial_damping (must be > 0)");
   }
   if (restarts < 0) return fail("restarts (must be >= 0)");
+  if (!(stall_decrease >= 0 && stall_decrease < 1))
+    return fail("stall_decrease (must be in [0, 1))");
   return true;
 }
 

@@ -26,6 +26,12 @@ struct IkTarget {
   std::optional<Eigen::Vector3d> n_O;
 };
 
+/// Taken LM steps over which IkOptions::stall_decrease is measured.
+inline constexpr int kIkStallWindow = 5;
+/// A stall threshold for IkOptions::stall_decrease: a relative gain of 1e-9 over kIkStallWindow
+/// steps moves a residual of r metres by about 1e-9 r.
+inline constexpr double kIkStallDecrease = 1e-9;
+
 /// Options of SolveIk (projected Levenberg-Marquardt on [xi; q], see SolveIk).
 struct IkOptions {
   int max_iterations = 60;  ///< LM iterations per start.
@@ -38,7 +44,14 @@ struct IkOptions {
   double reach_tolerance_m = 1e-4;
   double normal_tolerance_rad = 0.035;  ///< 2 degrees.
   double initial_damping = 1e-3;  ///< LM damping lambda relative to the mean diagonal of J^T J.
-  bool solve_wrist = true;        ///< False: X_OH stays fixed, only q is solved.
+  /// When > 0, a start also stops once its last kIkStallWindow taken steps together lowered the
+  /// cost 0.5 |r|^2 by at most this fraction: it sits at a local minimum, such as normals the pads
+  /// cannot all face, that the remaining iterations would barely move (kIkStallDecrease is a
+  /// suitable value). The result then differs from running on by round-off-sized amounts only,
+  /// but a caller that follows the result continuously (a local optimiser) may take another path.
+  /// 0: every start runs until tolerance_m, max_iterations or the damping limit.
+  double stall_decrease = 0;
+  bool solve_wrist = true;  ///< False: X_OH stays fixed, only q is solved.
   /// Extra starts when the first one fails: q re-drawn uniformly within limits (the wrist keeps
   /// the initial pose), random stream std::mt19937_64(seed).
   int restarts = 0;

@@ -24,6 +24,13 @@
 
 namespace trigrasp::planning {
 
+/// IkOptions with stall_decrease = kinematics::kIkStallDecrease, the rest default.
+inline kinematics::IkOptions StallStoppingIk() {
+  kinematics::IkOptions ik;
+  ik.stall_decrease = kinematics::kIkStallDecrease;
+  return ik;
+}
+
 /// The random planner's own knobs (the common settings are in the PlanRequest).
 struct RandomPlannerOptions {
   int trials_per_type = 20;  ///< N: evaluations per type and round (Step 5), >= 1.
@@ -32,7 +39,9 @@ struct RandomPlannerOptions {
   double perturbation = 0.05;
   /// "Too marginal" below this J (Step 5); accepted grasps below it are kept as a fallback.
   double j_threshold = 0.1;
-  kinematics::IkOptions ik;          ///< inverse kinematics per candidate.
+  /// Inverse kinematics per candidate; a start stops when it stalls (IkOptions::stall_decrease):
+  /// only the final pose of a candidate matters here, not the path of a local search.
+  kinematics::IkOptions ik = StallStoppingIk();
   taxonomy::PreformOptions preform;  ///< ray margin, palm clearance.
   /// Checks every field; on failure writes the field name into *error.
   bool IsValid(std::string* error) const;

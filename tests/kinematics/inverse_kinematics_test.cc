@@ -169,6 +169,50 @@ TEST(InverseKinematics, RejectsBadInput) {
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_NE(error.find("tolerance_m"), std::string::npos);
+  for (double stall : {-1e-9, 1.0}) {
+    IkOptions o;
+    o.stall_decrease = stall;
+    EXPECT_FALSE(o.IsValid(&error)) << stall;
+    EXPECT_NE(error.find("stall_decrease"), std::string::npos);
+  }
+}
+
+// A start that stalls stops early and ends where running every iteration ends, up to what the
+// skipped iterations could still gain: three fingertip targets the pads reach (FK of a random
+// pose), each with a random normal the pads cannot all face, from a perturbed start, on every
+// bundled hand.
+TEST(InverseKinematics, StallStopEndsWhereTheFullRunEnds) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::string& hand : BundledHandNames()) {
+    const HandModel m = LoadHand(hand);
+    HandData d(m);
+    IkOptions full, stall;
+    stall.stall_decrease = kIkStallDecrease;
+    int fewer = 0;
+    for (int t = 0; t < 20; ++t) {
+      ForwardKinematics(m, RandomQ(m, rng), &d);
+      std::vector<IkTarget> targets;
+      for (PadId pad : {PadId::kF1Tip, PadId::kF2Tip, PadId::kF3Tip}) {
+        IkTarget target;
+        target.pad = pad;
+        target.p_O = d.pads[int(pad)].p_HP;
+        target.n_O = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+        targets.push_back(target);
+      }
+      const Eigen::VectorXd q0 = RandomQ(m, rng);
+      const IkResult a = SolveIk(m, targets, Eigen::Isometry3d::Identity(), q0, full, &d);
+      const IkResult b = SolveIk(m, targets, Eigen::Isometry3d::Identity(), q0, stall, &d);
+      EXPECT_LE(b.iterations, a.iterations) << hand;
+      if (b.iterations < a.iterations) ++fewer;
+      EXPECT_EQ(a.reachable, b.reachable) << hand;
+      // A relative cost gain of 1e-9 per 5 steps, over at most 60 steps, changes residuals of
+      // ~1 cm by ~1e-10 m when the path goes on as it did; 1e-6 m and 1e-4 rad leave a margin.
+      EXPECT_NEAR(a.max_residual_m, b.max_residual_m, 1e-6) << hand << " trial " << t;
+      EXPECT_NEAR(a.max_normal_error_rad, b.max_normal_error_rad, 1e-4) << hand << " trial " << t;
+    }
+    EXPECT_GE(fewer, 10) << hand;  // most such starts stall well before max_iterations
+  }
 }
 
 }  // namespace

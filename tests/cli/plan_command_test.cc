@@ -49,6 +49,29 @@ nlohmann::json WithoutTime(nlohmann::json j) {
   return j;
 }
 
+// grasp.quality of the plan `j` equals `trigrasp quality` on its contacts with the plan's
+// settings (`tag` names the scratch files).
+void ExpectQualityOfItsContacts(const nlohmann::json& j, const std::string& tag) {
+  const nlohmann::json& g = j["grasp"];
+  nlohmann::json q = {{"contacts", nlohmann::json::array()},
+                      {"friction", j["settings"]["friction"]},
+                      {"cone_edges", j["settings"]["cone_edges"]},
+                      {"center", j["object"]["center"]},
+                      {"torque_scale", j["object"]["torque_scale"]}};
+  for (const auto& c : g["contacts"]) {
+    q["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}});
+  }
+  const std::string qfile =
+      std::string(TRIGRASP_BINARY_DIR) + "/tests/taxonomy/plan_" + tag + "_q.json";
+  std::ofstream(qfile) << q.dump();
+  const CommandRun rq = Trigrasp("quality " + qfile, tag + "_quality");
+  ASSERT_EQ(rq.code, 0) << rq.err;
+  const nlohmann::json jq = nlohmann::json::parse(rq.out);
+  for (const char* k : {"force_closure", "J", "J_normalized", "epsilon", "volume"}) {
+    EXPECT_EQ(jq[k], g["quality"][k]) << k;
+  }
+}
+
 TEST(PlanCommandTest, RandomPlannerContractOutput) {
   const CommandRun r = Trigrasp("plan box:0.06,0.04,0.2 --planner random --seed 3", "box");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -92,22 +115,7 @@ TEST(PlanCommandTest, RandomPlannerContractOutput) {
   EXPECT_GE(j["stats"]["seeds_tried"].get<int>(), 1);
 
   // grasp.quality equals `trigrasp quality` on the contacts with the same settings.
-  nlohmann::json q = {{"contacts", nlohmann::json::array()},
-                      {"friction", j["settings"]["friction"]},
-                      {"cone_edges", j["settings"]["cone_edges"]},
-                      {"center", j["object"]["center"]},
-                      {"torque_scale", j["object"]["torque_scale"]}};
-  for (const auto& c : g["contacts"]) {
-    q["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}});
-  }
-  const std::string qfile = std::string(TRIGRASP_BINARY_DIR) + "/tests/taxonomy/plan_box_q.json";
-  std::ofstream(qfile) << q.dump();
-  const CommandRun rq = Trigrasp("quality " + qfile, "box_quality");
-  ASSERT_EQ(rq.code, 0) << rq.err;
-  const nlohmann::json jq = nlohmann::json::parse(rq.out);
-  for (const char* k : {"force_closure", "J", "J_normalized", "epsilon", "volume"}) {
-    EXPECT_EQ(jq[k], g["quality"][k]) << k;
-  }
+  ExpectQualityOfItsContacts(j, "box");
 }
 
 // A palm-supported pinch wrapping an 8 cm ball (optimiser, seed 2): besides the planned tips and
@@ -120,13 +128,7 @@ TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const nlohmann::json& g = j["grasp"];
   int touching = 0;
-  nlohmann::json q = {{"contacts", nlohmann::json::array()},
-                      {"friction", j["settings"]["friction"]},
-                      {"cone_edges", j["settings"]["cone_edges"]},
-                      {"center", j["object"]["center"]},
-                      {"torque_scale", j["object"]["torque_scale"]}};
   for (const auto& c : g["contacts"]) {
-    q["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}});
     const std::string link = c["link"].get<std::string>();
     if (link != "bh_finger_12_link" && link != "bh_finger_22_link" && link != "bh_finger_32_link") {
       continue;  // the preform's tips and palm
@@ -142,14 +144,7 @@ TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
     EXPECT_NEAR(dot / std::sqrt(r2), -1.0, 1e-3) << link;  // the sphere's normal is radial
   }
   EXPECT_EQ(touching, 3);
-  const std::string qfile = std::string(TRIGRASP_BINARY_DIR) + "/tests/taxonomy/plan_wrap_q.json";
-  std::ofstream(qfile) << q.dump();
-  const CommandRun rq = Trigrasp("quality " + qfile, "wrap_quality");
-  ASSERT_EQ(rq.code, 0) << rq.err;
-  const nlohmann::json jq = nlohmann::json::parse(rq.out);
-  for (const char* k : {"force_closure", "J", "J_normalized", "epsilon", "volume"}) {
-    EXPECT_EQ(jq[k], g["quality"][k]) << k;
-  }
+  ExpectQualityOfItsContacts(j, "wrap");
 }
 
 TEST(PlanCommandTest, SameSeedSameJsonDifferentSeedDiffers) {

@@ -22,6 +22,7 @@ trigrasp_library(meshes
   DEPS
     Eigen3::Eigen
   PRIVATE_DEPS
+    trigrasp::math
     assimp::assimp
     embree
     Qhull::qhullcpp

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "math/planes.h"
 #include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/internal/nearest_triangle.h"
@@ -169,6 +170,34 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
   return r;
 }
 
+void MeshDistanceField::VerticesWithin(const Eigen::Vector3d& p_O, double radius,
+                                       std::vector<int>* out) const {
+  const Impl& m = *impl_;
+  if (m.vertex_tree.empty() || !(radius >= 0)) return;
+  const double r2 = radius * radius;
+  // Boxes are pruned against r2 plus a relative margin far above the round-off of the two
+  // squared distances, so every vertex that passes the exact test below is reached.
+  const double prune2 = r2 * (1 + 1e-12) + 1e-300;
+  const auto& nodes = m.vertex_tree.nodes();
+  std::array<int, internal::AabbTree::kMaxDepth + 2> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const internal::AabbTree::Node& node = nodes[stack[--top]];
+    if (internal::SquaredDistanceToBox(node.box, p_O) > prune2) continue;
+    if (node.left >= 0) {
+      stack[top++] = node.right;
+      stack[top++] = node.left;
+      continue;
+    }
+    for (int i = node.begin; i < node.end; ++i) {
+      const int v = m.tree_vertex[i];
+      const Eigen::Vector3d p = m.mesh->vertices.col(v);
+      if ((p - p_O).squaredNorm() <= r2) out->push_back(v);
+    }
+  }
+}
+
 namespace {
 
 // The faces of a polytope that bound it in the 14 directions of a 14-DOP (the axes and the cube
@@ -267,17 +296,12 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
     for (int i = node.begin; i < node.end; ++i) {
       const int v = m.tree_vertex[i];
       const Eigen::Vector3d p_S = X_SO * m.mesh->vertices.col(v);
-      auto behind = [&](int f) { return -(planes_S.col(f).head<3>().dot(p_S) + planes_S(3, f)); };
       // The hint face alone often shows the vertex is shallower than the best (depth <= behind).
-      if (behind(hint) < best.depth) continue;
-      // Depth = min over faces of the distance behind the face; stop at the first face that
-      // leaves it shallower than the best so far.
-      double depth = std::numeric_limits<double>::infinity();
+      if (-(planes_S.col(hint).head<3>().dot(p_S) + planes_S(3, hint)) < best.depth) continue;
+      // Depth = -(largest plane value); stop at the first face that leaves it shallower than the
+      // best so far.
       int plane = -1;
-      for (int f = 0; f < planes_S.cols() && depth >= best.depth; ++f) {
-        const double b = behind(f);
-        if (b < depth) depth = b, plane = f;
-      }
+      const double depth = -math::MaxPlaneValue(planes_S, p_S, -best.depth, &plane);
       if (depth < best.depth) hint = plane;
       const bool earlier = best_entry < 0 || node.begin > best_leaf_begin ||
                            (node.begin == best_leaf_begin && i < best_entry);

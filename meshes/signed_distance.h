@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "meshes/triangle_mesh.h"
 
@@ -59,6 +60,11 @@ class MeshDistanceField {
                                         const Eigen::Isometry3d& X_SO,
                                         const Eigen::AlignedBox3d& bounds_O,
                                         double min_depth = 0) const;
+
+  /// @brief Appends to *out the mesh vertices that triangles use within `radius` of p_O, i.e.
+  /// with (vertex - p_O).squaredNorm() <= radius^2, in tree order (unsorted; *out is not
+  /// cleared). Cost grows with the tree depth and the vertices found, not with the mesh.
+  void VerticesWithin(const Eigen::Vector3d& p_O, double radius, std::vector<int>* out) const;
 
   struct Impl;
 

@@ -8,6 +8,7 @@
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_collision.h"
+#include "math/planes.h"
 #include "planning/internal/plan_messages.h"
 
 namespace trigrasp::planning {
@@ -22,12 +23,7 @@ double HullPlaneDistance(const kinematics::HandModel& hand, const kinematics::Ha
                          const Eigen::Vector3d& p_O) {
   const int link = hand.pad(pad).link;
   const Eigen::Vector3d p_L = (X_OH * data.X_HL[link]).inverse() * p_O;
-  const Eigen::Matrix4Xd& planes = hand.link(link).hull.planes;
-  double d = -std::numeric_limits<double>::infinity();
-  for (int f = 0; f < planes.cols(); ++f) {
-    d = std::max(d, planes.col(f).head<3>().dot(p_L) + planes(3, f));
-  }
-  return d;
+  return math::MaxPlaneValue(hand.link(link).hull.planes, p_L);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "math/planes.h"
 #include "math/skew.h"
 #include "math/so3.h"
 
@@ -190,15 +191,11 @@ void GraspNlp::AddNear(bool touch_points) {
     // Object vertices within `act` of the hull (largest facet-plane value below act).
     const Eigen::Isometry3d X_LO = X_OL.inverse();
     std::vector<std::pair<double, int>> inside;
-    const double reach2 = (hull.radius + act) * (hull.radius + act);
-    for (int v = 0; v < mesh.vertices.cols(); ++v) {
+    reach_.clear();
+    object_.VerticesWithin(c_O, hull.radius + act, &reach_);
+    for (const int v : reach_) {
       const Eigen::Vector3d p_O = mesh.vertices.col(v);
-      if ((p_O - c_O).squaredNorm() > reach2) continue;
-      const Eigen::Vector3d p_L = X_LO * p_O;
-      double value = -std::numeric_limits<double>::infinity();
-      for (int f = 0; f < hull.planes.cols(); ++f) {
-        value = std::max(value, hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f));
-      }
+      const double value = math::MaxPlaneValue(hull.planes, X_LO * p_O);
       if (value < act) inside.emplace_back(value, v);
     }
     std::sort(inside.begin(), inside.end());

@@ -216,6 +216,9 @@ void AddTouchingContacts(const meshes::ObjectModel& object, const kinematics::Ha
     }
     if (pad < 0) continue;
     const meshes::SignedDistanceResult s = object.SignedDistance(d.p_other);
+    // A zero gradient (the point on a zero-area triangle, whose pseudo-normal and face normal
+    // both vanish) has no inward direction: such a point carries no contact.
+    if (!(s.gradient.squaredNorm() > 0)) continue;
     GraspContact c;
     c.pad = static_cast<kinematics::PadId>(pad);
     c.finger = std::string(hand.PadFingerName(c.pad));

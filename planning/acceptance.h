@@ -118,7 +118,8 @@ bool TooSmallForAcceptance(const meshes::ObjectModel& object, const AcceptanceOp
 /// options.max_surface_distance_m; its contact is the object's surface point nearest the link's
 /// closest sample (that distance's witness), with the inward surface normal there (minus the
 /// signed-distance gradient), on the link's role pad (GraspContact::planned = false). Links
-/// without a role pad (knuckles) carry none. FK of grasp.q is left in *scratch.
+/// without a role pad (knuckles), and surface points without a normal (a zero gradient, only on
+/// zero-area triangles), carry none. FK of grasp.q is left in *scratch.
 void AddTouchingContacts(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                          const AcceptanceOptions& options, PlannedGrasp* grasp,
                          kinematics::HandData* scratch);

@@ -42,6 +42,51 @@ class AcceptanceTest : public ::testing::Test {
   const kinematics::SelfCollisionChecker self_ = MakeAcceptanceSelfChecker(*hand_);
 };
 
+// A surface point whose signed-distance gradient is zero (a zero-area triangle: no face normal,
+// no pseudo-normal) touching a pad's link has no inward normal: it gets no contact, and no zero
+// normal reaches the grasp. The same link on a real face gets its contact with the face normal.
+TEST_F(AcceptanceTest, TouchingPointWithoutNormalGetsNoContact) {
+  kinematics::HandData data(*hand_);
+  PlannedGrasp grasp;
+  grasp.q = Eigen::VectorXd::Zero(hand_->num_dofs());
+  kinematics::ForwardKinematics(*hand_, grasp.q, &data, kinematics::FkLevel::kPoses);
+  const int link = hand_->pad(kinematics::PadId{0}).link;
+  const kinematics::LinkHull& hull = hand_->link(link).hull;
+  // The hull vertex farthest along the link's x: a point on the link's surface, frame O = H.
+  Eigen::Index far = 0;
+  hull.vertices.row(0).maxCoeff(&far);
+  const Eigen::Vector3d p_O = data.X_HL[link] * hull.vertices.col(far);
+  // A small box 1 m away (a valid frame) plus triangle (p_O, p_O + a, p_O + b).
+  auto object_with = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    meshes::TriangleMesh mesh = meshes::LoadObject("box:0.02,0.02,0.02").mesh();
+    mesh.vertices.array().colwise() += Eigen::Array3d(0, 0, 1.0);
+    const int nv = mesh.num_vertices(), nt = mesh.num_triangles();
+    mesh.vertices.conservativeResize(3, nv + 3);
+    mesh.vertices.col(nv) = p_O;
+    mesh.vertices.col(nv + 1) = p_O + a;
+    mesh.vertices.col(nv + 2) = p_O + b;
+    mesh.triangles.conservativeResize(3, nt + 1);
+    mesh.triangles.col(nt) = Eigen::Vector3i(nv, nv + 1, nv + 2);
+    return meshes::ObjectModel::FromMesh(mesh, "box and a triangle");
+  };
+  const meshes::ObjectModel point = object_with(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  ASSERT_EQ(point.SignedDistance(p_O).gradient, Eigen::Vector3d::Zero());
+  AddTouchingContacts(point, *hand_, AcceptanceOptions{}, &grasp, &data);
+  EXPECT_TRUE(grasp.contacts.empty());
+  for (const GraspContact& c : grasp.contacts) EXPECT_NEAR(c.nhat_OC.norm(), 1.0, 1e-12) << c.link;
+  grasp.contacts.clear();
+
+  // A 1 mm triangle in the plane z = p_O.z: the link touches it, with normal -+z.
+  const meshes::ObjectModel face =
+      object_with(Eigen::Vector3d(1e-3, 0, 0), Eigen::Vector3d(0, 1e-3, 0));
+  AddTouchingContacts(face, *hand_, AcceptanceOptions{}, &grasp, &data);
+  ASSERT_FALSE(grasp.contacts.empty());
+  for (const GraspContact& c : grasp.contacts) {
+    EXPECT_NEAR(std::abs(c.nhat_OC.z()), 1.0, 1e-12) << c.link;
+    EXPECT_FALSE(c.planned);
+  }
+}
+
 // The search loops' bounded penetration (exact_penetration = false) against the exact check on
 // the same grasps pushed 0..6 mm into the object: the same verdict every time, the same
 // penetration whenever it exceeds the limit, and never more than the exact value below it.

@@ -58,6 +58,7 @@ struct BatchArgs {
   std::uint64_t seed = 1;
   bool table = false;
   bool validate = false;
+  bool rest_stop = false;
   int threads = 0;
   std::string shard;
 };
@@ -146,6 +147,7 @@ void RunBatchCommand(const BatchArgs& a) {
   o.budget.max_evaluations = a.max_evaluations;
   o.seed = a.seed;
   o.validate = a.validate;
+  o.rest_stop = a.rest_stop;
   o.threads = a.threads;
   if (!a.shard.empty()) {
     o.shard = dataset::ParseShard(a.shard);
@@ -190,6 +192,8 @@ void AddBatchCommand(CLI::App& app, ExitCode* code) {
   cmd->add_flag("--table", a->table, "Each object rests on a table at its lowest point");
   cmd->add_flag("--validate", a->validate,
                 "Replay every grasp in MuJoCo: verdict and largest push held (0.5-8 g)");
+  cmd->add_flag("--rest-stop", a->rest_stop,
+                "With --validate: end a push stage once the grasp is at rest (see README)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = every CPU this process may use")
       ->capture_default_str();
   cmd->add_option("--shard", a->shard, "Do shard i of N (i/N, 0 <= i < N)");

@@ -110,6 +110,8 @@ void AddValidateCommand(CLI::App& app, ExitCode* code) {
   cmd->add_flag("--gravity", args->options.gravity,
                 "Gravity -z (object frame) on during every stage (default off: the pushes are "
                 "the load)");
+  cmd->add_flag("--rest-stop", args->options.rest_stop,
+                "End a push stage once the grasp is at rest (see README)");
   AddCommonOptions(cmd, &args->common,
                    "Prints {\"held\": true|false, \"failed_phase\": null|name, \"phases\": "
                    "[...]}.\nExit codes: 0 held, 1 dropped, 2 bad input (one line on stderr).",

@@ -82,12 +82,14 @@ GraspFile MakeFile(const ObjectEntry& e, const meshes::ObjectModel& object, size
   f.settings = s.settings;
   f.versions = s.versions;
   f.joint_names = hand.joint_names();
+  physics::ValidationOptions validation;
+  validation.rest_stop = s.options.rest_stop;
   const Clock::time_point start = Clock::now();
   for (const planning::PlannedGrasp& g : plan.grasps) {
     GraspRecord r = MakeGraspRecord(g, hand);
     if (body != nullptr) {
       const physics::PushLadderResult v =
-          physics::RunPushLadder(hand, *body, g.X_OH, hand.JointValues(g.q));
+          physics::RunPushLadder(hand, *body, g.X_OH, hand.JointValues(g.q), validation);
       r.physics = PhysicsRecord{
           v.held, v.held ? "" : std::string(physics::PhaseName(v.failed_phase)), v.max_push_held_g};
     }
@@ -206,6 +208,7 @@ Attributes BatchSettings(const BatchOptions& o) {
       {"seed", static_cast<std::int64_t>(o.seed)},
       {"validate", o.validate},
   };
+  if (o.validate) a.emplace_back("validate_rest_stop", o.rest_stop);
   if (o.planner.planner == planning::PlannerKind::kRandom) {
     const planning::RandomPlannerOptions& r = o.planner.random;
     a.emplace_back("random.trials_per_type", std::int64_t{r.trials_per_type});

@@ -43,6 +43,9 @@ struct BatchOptions {
   /// Replay every grasp in physics (ValidationOptions defaults) and store the verdict and the
   /// largest push held (physics::PushLadder).
   bool validate = false;
+  /// With `validate`: end a push stage once the grasp is at rest
+  /// (physics::ValidationOptions::rest_stop).
+  bool rest_stop = false;
   Shard shard;      ///< The slice of the object list this run does.
   int threads = 0;  ///< Worker threads; 0 = the CPUs this process may run on.
   /// Checks every field; on failure writes "field: problem" into *error.

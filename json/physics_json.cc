@@ -137,7 +137,11 @@ nlohmann::json ValidationOptionsToJson(const physics::ValidationOptions& o) {
           {"gravity", o.gravity},
           {"max_displacement_m", o.max_displacement},
           {"max_rotation_deg", o.max_rotation * kRadToDeg},
-          {"max_initial_penetration_m", o.max_initial_penetration}};
+          {"max_initial_penetration_m", o.max_initial_penetration},
+          {"rest_stop", o.rest_stop},
+          {"rest_speed_m_per_s", o.rest_speed},
+          {"rest_angular_speed_rad_per_s", o.rest_angular_speed},
+          {"rest_window_s", o.rest_window}};
 }
 
 nlohmann::json PhysicsObjectToJson(const physics::PhysicsObject& object) {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,6 +65,16 @@ struct ValidationOptions {
   double max_displacement = 0.02;            ///< m, held if the centre of mass moves less.
   double max_rotation = 0.2617993877991494;  ///< rad (15 deg), held if the object turns less.
   double max_initial_penetration = 0.01;     ///< m, deeper initial penetration fails.
+  /// Rest stop of a push stage (off by default): the stage ends, held, once for `rest_window`
+  /// seconds the object's centre of mass has moved slower than `rest_speed`, it has turned
+  /// slower than `rest_angular_speed` and every hand joint has moved slower than
+  /// `rest_angular_speed` (rad/s, or m/s for a slide joint), and creeping at those speeds for
+  /// the rest of the stage could not reach max_displacement or max_rotation. The next stage
+  /// starts from that state (ValidationResult::simulated_time_s counts only the steps run).
+  bool rest_stop = false;
+  double rest_speed = 1e-3;          ///< m/s.
+  double rest_angular_speed = 1e-2;  ///< rad/s.
+  double rest_window = 0.1;          ///< s.
 
   /// False (with `*error` naming the field) when a value is non-finite or out of range.
   bool IsValid(std::string* error) const;
@@ -129,6 +140,33 @@ bool MujocoAvailable();
 ValidationResult ValidateGrasp(const kinematics::HandModel& hand, const PhysicsObject& object,
                                const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joint_values,
                                const ValidationOptions& options = {});
+
+/// @brief One grasp's replay model, compiled once, with its squeeze-and-settle stage run once:
+/// the push stages at several loads all start from copies of the same settled state
+/// (mj_copyData), so Push(a) equals ValidateGrasp with push_acceleration = a, every field.
+///
+/// Not thread-safe (Push reuses one work mjData); different objects on different threads are.
+class GraspReplay {
+ public:
+  /// Compiles the model and runs the initial-penetration and settle stages. Arguments and
+  /// exceptions: ValidateGrasp's.
+  GraspReplay(const kinematics::HandModel& hand, const PhysicsObject& object,
+              const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joint_values,
+              const ValidationOptions& options = {});
+  ~GraspReplay();
+  GraspReplay(const GraspReplay&) = delete;
+  GraspReplay& operator=(const GraspReplay&) = delete;
+
+  /// @brief The replay's result with push force object_mass x `push_acceleration` [m/s^2]
+  /// (options.push_acceleration ignored); a grasp that failed before the pushes returns that
+  /// result without simulating.
+  /// @throws std::invalid_argument when push_acceleration is negative or not finite.
+  ValidationResult Push(double push_acceleration);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// @brief The MJCF text ValidateGrasp compiles (for inspection and tests). Same arguments.
 std::string BuildMjcf(const kinematics::HandModel& hand, const PhysicsObject& object,

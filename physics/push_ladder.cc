@@ -16,16 +16,15 @@ PushLadderResult RunPushLadder(const kinematics::HandModel& hand, const PhysicsO
                                const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joint_values,
                                const ValidationOptions& options) {
   PushLadderResult out;
-  const ValidationResult verdict = ValidateGrasp(hand, object, X_OH, joint_values, options);
+  GraspReplay replay(hand, object, X_OH, joint_values, options);
+  const ValidationResult verdict = replay.Push(options.push_acceleration);
   ++out.replays;
   out.held = verdict.held;
   out.failed_phase = verdict.failed_phase;
   const double protocol_g = options.push_acceleration / kG;
   auto holds = [&](double level_g) {
-    ValidationOptions o = options;
-    o.push_acceleration = level_g * kG;
     ++out.replays;
-    return ValidateGrasp(hand, object, X_OH, joint_values, o).held;
+    return replay.Push(level_g * kG).held;
   };
   // Bisection over the levels on the protocol's side: [lo, hi) are candidates, all below lo
   // are known held (or none), all from hi on known dropped.

@@ -97,7 +97,9 @@ bool ValidationOptions::IsValid(std::string* error) const {
         Positive{"impratio", impratio}, Positive{"kp", kp}, Positive{"link_mass", link_mass},
         Positive{"push_time", push_time}, Positive{"max_displacement", max_displacement},
         Positive{"max_rotation", max_rotation},
-        Positive{"max_initial_penetration", max_initial_penetration}}) {
+        Positive{"max_initial_penetration", max_initial_penetration},
+        Positive{"rest_speed", rest_speed}, Positive{"rest_angular_speed", rest_angular_speed},
+        Positive{"rest_window", rest_window}}) {
     if (!std::isfinite(p.value) || p.value <= 0) return fail(std::string(p.name) + " must be > 0");
   }
   struct NonNegative {

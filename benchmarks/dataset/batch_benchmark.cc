@@ -185,13 +185,16 @@ int main(int argc, char** argv) {
   // With --validate: every grasp replayed (protocol at 1 g, then the push ladder).
   const size_t nv = std::min<size_t>(scans.size(), quick ? 2 : 6);
   std::vector<dataset::ObjectEntry> vscans(scans.begin(), scans.begin() + nv);
-  Run validated;
+  Run validated, rested;
   {
     dataset::BatchOptions o = base;
     o.num_grasps = quick ? 4 : 16;
     o.threads = 2;
     o.validate = true;
     validated = Measure("validate_K" + std::to_string(o.num_grasps) + "_threads2", vscans, o, work);
+    o.rest_stop = true;
+    rested =
+        Measure("validate_rest_K" + std::to_string(o.num_grasps) + "_threads2", vscans, o, work);
   }
 
   // The long manifest: the scans repeated; resident memory after every 10 % of it.
@@ -248,7 +251,7 @@ int main(int argc, char** argv) {
      << "| run | threads | K | objects | grasps | wall s | grasps/s | CPU s | peak RSS MB |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Run& r : runs) md << Row(r);
-  md << Row(validated) << Row(long_run);
+  md << Row(validated) << Row(rested) << Row(long_run);
   const Run& two = runs[0];
   const Run& one = runs[1];
   md << "\nScaling 1 -> 2 threads at K = 64: "
@@ -257,7 +260,8 @@ int main(int argc, char** argv) {
      << Fmt("%.0f", two.peak_mb) << " MB with two (about " << Fmt("%.0f", two.peak_mb - one.peak_mb)
      << " MB per extra worker).\n\n"
      << "`" << validated.label << "`: the first " << nv << " scans, every grasp replayed in MuJoCo "
-     << "(the 1 g protocol, then the push ladder 0.5-8 g by bisection).\n\n"
+     << "(the 1 g protocol, then the push ladder 0.5-8 g by bisection); `" << rested.label
+     << "`: the same with the rest stop (`--rest-stop`).\n\n"
      << "Resident memory during `" << long_run.label << "` (" << manifest_size
      << " objects: the scans repeated, K = 1, 2 threads), after N objects:\n\n| N | RSS MB "
         "|\n|---|---|\n";

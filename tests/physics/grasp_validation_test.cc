@@ -256,5 +256,86 @@ TEST_F(GraspValidationTest, PushLadderLevelIsHeldAndTheNextOneIsNot) {
   EXPECT_EQ(d.max_push_held_g > 0, HoldsAt(hand, sphere, one, options, levels.front()));
 }
 
+// Field-by-field equality of two replays (every number bit for bit).
+void ExpectSameReplay(const ValidationResult& a, const ValidationResult& b, const char* what) {
+  SCOPED_TRACE(what);
+  EXPECT_EQ(a.held, b.held);
+  EXPECT_EQ(a.failed_phase, b.failed_phase);
+  EXPECT_EQ(a.initial_penetration_m, b.initial_penetration_m);
+  EXPECT_EQ(a.initial_contacts, b.initial_contacts);
+  EXPECT_EQ(a.simulated_time_s, b.simulated_time_s);
+  EXPECT_EQ(a.warnings, b.warnings);
+  ASSERT_EQ(a.phases.size(), b.phases.size());
+  for (size_t i = 0; i < a.phases.size(); ++i) {
+    EXPECT_EQ(a.phases[i].phase, b.phases[i].phase);
+    EXPECT_EQ(a.phases[i].held, b.phases[i].held);
+    EXPECT_EQ(a.phases[i].max_displacement_m, b.phases[i].max_displacement_m);
+    EXPECT_EQ(a.phases[i].max_rotation_rad, b.phases[i].max_rotation_rad);
+    EXPECT_EQ(a.phases[i].final_displacement_m, b.phases[i].final_displacement_m);
+    EXPECT_EQ(a.phases[i].final_contacts, b.phases[i].final_contacts);
+  }
+}
+
+// GraspReplay runs the settle once and every push load from a copy of the settled state: in any
+// order, each load's result is a fresh ValidateGrasp's at that load, bit for bit (MuJoCo is
+// deterministic and mj_copyData copies the whole state), for a grasp that holds at some loads
+// and drops at others and for one that drops before the pushes.
+TEST_F(GraspValidationTest, ReplayFromOneSettleEqualsFreshReplays) {
+  ValidationOptions options;
+  options.sliding_friction = 1.0;
+  options.push_time = 0.5;  // shorter stages keep the test fast; the copy is what is tested
+  const SphereGrasp g = MakeSphereGrasp(hand_, kRadius, kCenter, kSpread, {0, 1, 2}, kDistalRatio);
+  GraspReplay replay(hand_, sphere_, g.X_OH, g.joint_values, options);
+  bool some_held = false, some_dropped = false;
+  for (double level_g : {3.0, 0.5, 8.0, 3.0}) {
+    ValidationOptions o = options;
+    o.push_acceleration = level_g * 9.81;
+    const ValidationResult fresh = ValidateGrasp(hand_, sphere_, g.X_OH, g.joint_values, o);
+    ExpectSameReplay(replay.Push(o.push_acceleration), fresh,
+                     (std::to_string(level_g) + " g").c_str());
+    (fresh.held ? some_held : some_dropped) = true;
+  }
+  EXPECT_TRUE(some_held);
+  EXPECT_TRUE(some_dropped);
+
+  const SphereGrasp one = MakeSphereGrasp(hand_, kRadius, kCenter, kSpread, {2}, kDistalRatio);
+  GraspReplay dropped(hand_, sphere_, one.X_OH, one.joint_values, options);
+  ExpectSameReplay(dropped.Push(9.81),
+                   ValidateGrasp(hand_, sphere_, one.X_OH, one.joint_values, options), "1 finger");
+  EXPECT_THROW(dropped.Push(-1), std::invalid_argument);
+}
+
+// The rest stop against full replays: the held three-finger grip comes to rest under each push
+// (the stages end early, so less time is simulated), with the same verdict and ladder level,
+// and every stage's largest displacement within what creeping at rest_speed over a whole push
+// could add (rest_speed x push_time = 0.2 mm); the one-finger grasp fails in the same stage.
+TEST_F(GraspValidationTest, RestStopAgreesWithFullReplays) {
+  ValidationOptions full;
+  full.sliding_friction = 1.0;
+  ValidationOptions rest = full;
+  rest.rest_stop = true;
+  const SphereGrasp g = MakeSphereGrasp(hand_, kRadius, kCenter, kSpread, {0, 1, 2}, kDistalRatio);
+  const ValidationResult a = ValidateGrasp(hand_, sphere_, g.X_OH, g.joint_values, full);
+  const ValidationResult b = ValidateGrasp(hand_, sphere_, g.X_OH, g.joint_values, rest);
+  ASSERT_TRUE(a.held);
+  EXPECT_TRUE(b.held);
+  ASSERT_EQ(b.phases.size(), a.phases.size());
+  EXPECT_LT(b.simulated_time_s, a.simulated_time_s - 1.0);
+  const double creep = rest.rest_speed * rest.push_time;
+  for (size_t i = 0; i < a.phases.size(); ++i) {
+    EXPECT_NEAR(b.phases[i].max_displacement_m, a.phases[i].max_displacement_m, creep)
+        << PhaseName(a.phases[i].phase);
+  }
+  EXPECT_EQ(RunPushLadder(hand_, sphere_, g.X_OH, g.joint_values, rest).max_push_held_g,
+            RunPushLadder(hand_, sphere_, g.X_OH, g.joint_values, full).max_push_held_g);
+
+  const SphereGrasp one = MakeSphereGrasp(hand_, kRadius, kCenter, kSpread, {2}, kDistalRatio);
+  const ValidationResult c = ValidateGrasp(hand_, sphere_, one.X_OH, one.joint_values, full);
+  const ValidationResult d = ValidateGrasp(hand_, sphere_, one.X_OH, one.joint_values, rest);
+  ASSERT_FALSE(c.held);
+  EXPECT_FALSE(d.held);
+  EXPECT_EQ(d.failed_phase, c.failed_phase);
+}
+
 }  // namespace
 }  // namespace trigrasp::physics

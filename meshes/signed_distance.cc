@@ -315,4 +315,44 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
   return best.vertex >= 0 ? best : VertexPenetration{};
 }
 
+void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
+                                             const Eigen::Isometry3d& X_SO,
+                                             const Eigen::Vector3d& center_O, double radius,
+                                             double below,
+                                             std::vector<std::pair<double, int>>* out) const {
+  const Impl& m = *impl_;
+  if (m.vertex_tree.empty() || !(radius >= 0)) return;
+  const double r2 = radius * radius;
+  const double prune2 = r2 * (1 + 1e-12) + 1e-300;  // as in VerticesWithin
+  // A box whose depth bound (DepthBound: never below a computed depth, i.e. minus a lower bound
+  // of the computed largest plane value) is at most -below holds no vertex with a value below
+  // `below`.
+  const double floor = -below;
+  int hint = 0;
+  const std::array<int, kCutFaces> cut = CutFaces(planes_S);
+  const auto& nodes = m.vertex_tree.nodes();
+  std::array<int, internal::AabbTree::kMaxDepth + 2> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const internal::AabbTree::Node& node = nodes[stack[--top]];
+    if (internal::SquaredDistanceToBox(node.box, center_O) > prune2) continue;
+    if (planes_S.cols() > 0 && DepthBound(node.box, planes_S, X_SO, floor, cut, &hint) <= floor) {
+      continue;
+    }
+    if (node.left >= 0) {
+      stack[top++] = node.right;
+      stack[top++] = node.left;
+      continue;
+    }
+    for (int i = node.begin; i < node.end; ++i) {
+      const int v = m.tree_vertex[i];
+      const Eigen::Vector3d p = m.mesh->vertices.col(v);
+      if ((p - center_O).squaredNorm() > r2) continue;
+      const double value = math::MaxPlaneValue(planes_S, X_SO * p);
+      if (value < below) out->emplace_back(value, v);
+    }
+  }
+}
+
 }  // namespace trigrasp::meshes

@@ -2,8 +2,10 @@
 // Point-to-mesh signed distance with an own AABB tree (FCL 0.7's is broken for meshes).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "meshes/triangle_mesh.h"
@@ -65,6 +67,16 @@ class MeshDistanceField {
   /// with (vertex - p_O).squaredNorm() <= radius^2, in tree order (unsorted; *out is not
   /// cleared). Cost grows with the tree depth and the vertices found, not with the mesh.
   void VerticesWithin(const Eigen::Vector3d& p_O, double radius, std::vector<int>* out) const;
+
+  /// @brief Appends to *out, as (value, vertex) pairs, the mesh vertices that triangles use that
+  /// lie within `radius` of center_O and whose largest plane value
+  /// math::MaxPlaneValue(planes_S, X_SO * vertex) is below `below`: the vertices near a convex
+  /// polytope (planes as in DeepestVertexInside). Unsorted, *out not cleared. Subtrees are
+  /// skipped by the ball and by a bound of the plane values (kept above round-off), so the cost
+  /// grows with the tree depth and the vertices near the polytope, not with the mesh.
+  void VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S, const Eigen::Isometry3d& X_SO,
+                            const Eigen::Vector3d& center_O, double radius, double below,
+                            std::vector<std::pair<double, int>>* out) const;
 
   struct Impl;
 

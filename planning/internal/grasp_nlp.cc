@@ -191,13 +191,8 @@ void GraspNlp::AddNear(bool touch_points) {
     // Object vertices within `act` of the hull (largest facet-plane value below act).
     const Eigen::Isometry3d X_LO = X_OL.inverse();
     std::vector<std::pair<double, int>> inside;
-    reach_.clear();
-    object_.VerticesWithin(c_O, hull.radius + act, &reach_);
-    for (const int v : reach_) {
-      const Eigen::Vector3d p_O = mesh.vertices.col(v);
-      const double value = math::MaxPlaneValue(hull.planes, X_LO * p_O);
-      if (value < act) inside.emplace_back(value, v);
-    }
+    object_.distance_field().VerticesNearPolytope(hull.planes, X_LO, c_O, hull.radius + act, act,
+                                                  &inside);
     std::sort(inside.begin(), inside.end());
     added = 0;
     for (const auto& [value, v] : inside) {

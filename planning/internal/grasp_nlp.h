@@ -145,7 +145,6 @@ class GraspNlp : public opt::MarginProblem {
   std::vector<LinkPoint> touch_;  // per contact
   std::vector<LinkPoint> samples_;
   std::vector<VertexRow> vertices_;
-  std::vector<int> reach_;                       // scratch: object vertices near a link (AddNear)
   std::vector<std::pair<int, int>> self_pairs_;  // in the checker's pair order
   std::vector<int> table_links_;
   // Scratch of the current evaluation.

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include "math/planes.h"
 #include "meshes/convex_hull.h"
 #include "meshes/internal/geometry.h"
 #include "meshes/primitives.h"
@@ -128,6 +130,48 @@ TEST(MeshDistanceFieldTest, VerticesWithinEqualsBruteForce) {
     found += static_cast<int>(brute.size());
   }
   EXPECT_GT(found, 1000);
+}
+
+// Vertices near a convex polytope: the tree query returns exactly the (value, vertex) pairs of a
+// brute-force scan with the same ball and plane-value tests, for random hulls of random poses,
+// thresholds below, at and above zero (inside, touching, near), and balls that cut the set.
+TEST(MeshDistanceFieldTest, VerticesNearPolytopeEqualsBruteForce) {
+  const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
+  const MeshDistanceField field(mesh);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int found = 0, cut_by_ball = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Isometry3d X_OS = testing::RandomPose(rng);
+    const Eigen::Vector3d centre_O =
+        mesh.vertices.col(std::uniform_int_distribution<int>(0, mesh.num_vertices() - 1)(rng));
+    Eigen::Matrix3Xd points_S(3, 40);
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::Vector3d unit = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      points_S.col(k) = X_OS.inverse() * centre_O + 0.02 * std::cbrt(u01(rng)) * unit;
+    }
+    const Eigen::Matrix4Xd planes_S = FacePlanes(ComputeConvexHull(points_S, "test hull").mesh);
+    const Eigen::Isometry3d X_SO = X_OS.inverse();
+    const double below = 0.004 * (trial % 3) - 0.002;  // -2, 2 and 6 mm
+    const double radius = trial % 4 == 3 ? 0.01 : 0.03;
+    std::vector<std::pair<double, int>> brute;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      const Eigen::Vector3d p = mesh.vertices.col(v);
+      if ((p - centre_O).squaredNorm() > radius * radius) continue;
+      const double value = math::MaxPlaneValue(planes_S, X_SO * p);
+      if (value < below) brute.emplace_back(value, v);
+    }
+    std::vector<std::pair<double, int>> tree;
+    field.VerticesNearPolytope(planes_S, X_SO, centre_O, radius, below, &tree);
+    std::sort(tree.begin(), tree.end());
+    std::sort(brute.begin(), brute.end());
+    EXPECT_EQ(tree, brute) << "trial " << trial;
+    found += static_cast<int>(brute.size());
+    if (trial % 4 == 3) cut_by_ball += static_cast<int>(brute.size());
+  }
+  EXPECT_GT(found, 100);
+  EXPECT_GT(cut_by_ball, 0);
 }
 
 TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {

@@ -46,8 +46,91 @@ void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
   d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
 }
 
-/// Min over each link's hull samples of the object's signed distance, and the vertex
+/// Min over one link's hull samples of the object's signed distance, and the vertex
 /// penetration above (see header).
+template <typename SignedDistanceFn>
+LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
+                              const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
+                              const meshes::MeshDistanceField& field,
+                              const HandObjectOptions& options, int i) {
+  const LinkHull& hull = model.link(i).hull;
+  const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
+  LinkDistance d;
+  d.link = i;
+  // Bounding-sphere test: sd(centre) - radius is a lower bound of the link's distance.
+  const Eigen::Vector3d c_O = X_OL * hull.center;
+  const meshes::SignedDistanceResult rc = sd(c_O);
+  if (rc.distance - hull.radius > options.cutoff_m) {
+    d.distance = rc.distance - hull.radius;
+    d.direction = rc.gradient;
+    d.p_link = c_O - hull.radius * rc.gradient;
+    d.p_L = X_OL.inverse() * d.p_link;
+    d.p_other = rc.closest_point;
+    return d;
+  }
+  // Groups nearest the object first (lower bound sd(centre) - radius), then prune: signed
+  // distance is 1-Lipschitz, so no sample of a group beats the best so far when its lower
+  // bound does not. Bounds for up to kMaxGroups groups live on the stack; later groups are
+  // bounded on the fly.
+  constexpr int kMaxGroups = 128;
+  const int num_groups = static_cast<int>(hull.group_radius.size());
+  std::array<double, kMaxGroups> bound;
+  std::array<int, kMaxGroups> order;
+  const int sorted = std::min(num_groups, kMaxGroups);
+  for (int g = 0; g < sorted; ++g) {
+    bound[g] = sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+    order[g] = g;
+  }
+  std::sort(order.begin(), order.begin() + sorted,
+            [&](int a, int b) { return bound[a] < bound[b]; });
+  d.distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < num_groups; ++k) {
+    const int g = k < sorted ? order[k] : k;
+    const double lower =
+        k < sorted ? bound[g] : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+    if (lower >= d.distance || lower > options.cutoff_m) {
+      if (sorted == num_groups) break;  // all sorted: every later group is bounded higher
+      continue;
+    }
+    for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
+      const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
+      const meshes::SignedDistanceResult r = sd(p_O);
+      if (r.distance < d.distance) {
+        d.distance = r.distance;
+        d.p_link = p_O;
+        d.p_L = hull.samples.col(s);
+        d.p_other = r.closest_point;
+        d.direction = r.gradient;
+      }
+    }
+  }
+  if (!std::isfinite(d.distance)) {
+    // Every group is farther than the cutoff: report the smallest group lower bound.
+    int best = 0;
+    double best_bound = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < num_groups; ++g) {
+      const double b = g < sorted
+                           ? bound[g]
+                           : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+      if (b < best_bound) best_bound = b, best = g;
+    }
+    const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
+    const meshes::SignedDistanceResult r = sd(c);
+    d.distance = best_bound;
+    d.direction = r.gradient;
+    d.p_link = c - hull.group_radius[best] * r.gradient;
+    d.p_L = X_OL.inverse() * d.p_link;
+    d.p_other = r.closest_point;
+  }
+  // Object vertices inside the hull: possible only when the bounding sphere reaches the
+  // surface; depths up to -cutoff_m need not be exact (as for the samples above).
+  if (rc.distance < hull.radius) {
+    VertexPenetration(hull, X_OL, field, std::max(0.0, -options.cutoff_m), &d);
+  }
+  return d;
+}
+
+/// Every link with a hull (the palm unless excluded), in link order.
 template <typename SignedDistanceFn>
 void ObjectDistancesImpl(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
@@ -56,84 +139,8 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
   CheckData(model, data, "HandObjectDistances");
   out->clear();
   for (int i = 0; i < model.num_links(); ++i) {
-    const LinkHull& hull = model.link(i).hull;
-    if (hull.empty() || (i == 0 && !options.include_palm)) continue;
-    const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
-    LinkDistance d;
-    d.link = i;
-    // Bounding-sphere test: sd(centre) - radius is a lower bound of the link's distance.
-    const Eigen::Vector3d c_O = X_OL * hull.center;
-    const meshes::SignedDistanceResult rc = sd(c_O);
-    if (rc.distance - hull.radius > options.cutoff_m) {
-      d.distance = rc.distance - hull.radius;
-      d.direction = rc.gradient;
-      d.p_link = c_O - hull.radius * rc.gradient;
-      d.p_L = X_OL.inverse() * d.p_link;
-      d.p_other = rc.closest_point;
-      out->push_back(d);
-      continue;
-    }
-    // Groups nearest the object first (lower bound sd(centre) - radius), then prune: signed
-    // distance is 1-Lipschitz, so no sample of a group beats the best so far when its lower
-    // bound does not. Bounds for up to kMaxGroups groups live on the stack; later groups are
-    // bounded on the fly.
-    constexpr int kMaxGroups = 128;
-    const int num_groups = static_cast<int>(hull.group_radius.size());
-    std::array<double, kMaxGroups> bound;
-    std::array<int, kMaxGroups> order;
-    const int sorted = std::min(num_groups, kMaxGroups);
-    for (int g = 0; g < sorted; ++g) {
-      bound[g] = sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
-      order[g] = g;
-    }
-    std::sort(order.begin(), order.begin() + sorted,
-              [&](int a, int b) { return bound[a] < bound[b]; });
-    d.distance = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < num_groups; ++k) {
-      const int g = k < sorted ? order[k] : k;
-      const double lower =
-          k < sorted ? bound[g]
-                     : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
-      if (lower >= d.distance || lower > options.cutoff_m) {
-        if (sorted == num_groups) break;  // all sorted: every later group is bounded higher
-        continue;
-      }
-      for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
-        const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
-        const meshes::SignedDistanceResult r = sd(p_O);
-        if (r.distance < d.distance) {
-          d.distance = r.distance;
-          d.p_link = p_O;
-          d.p_L = hull.samples.col(s);
-          d.p_other = r.closest_point;
-          d.direction = r.gradient;
-        }
-      }
-    }
-    if (!std::isfinite(d.distance)) {
-      // Every group is farther than the cutoff: report the smallest group lower bound.
-      int best = 0;
-      double best_bound = std::numeric_limits<double>::infinity();
-      for (int g = 0; g < num_groups; ++g) {
-        const double b = g < sorted
-                             ? bound[g]
-                             : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
-        if (b < best_bound) best_bound = b, best = g;
-      }
-      const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
-      const meshes::SignedDistanceResult r = sd(c);
-      d.distance = best_bound;
-      d.direction = r.gradient;
-      d.p_link = c - hull.group_radius[best] * r.gradient;
-      d.p_L = X_OL.inverse() * d.p_link;
-      d.p_other = r.closest_point;
-    }
-    // Object vertices inside the hull: possible only when the bounding sphere reaches the
-    // surface; depths up to -cutoff_m need not be exact (as for the samples above).
-    if (rc.distance < hull.radius) {
-      VertexPenetration(hull, X_OL, field, std::max(0.0, -options.cutoff_m), &d);
-    }
-    out->push_back(d);
+    if (model.link(i).hull.empty() || (i == 0 && !options.include_palm)) continue;
+    out->push_back(LinkDistanceImpl(model, data, X_OH, sd, field, options, i));
   }
 }
 
@@ -145,6 +152,19 @@ void HandObjectDistances(const HandModel& model, const HandData& data,
   ObjectDistancesImpl(
       model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
       object.distance_field(), options, out);
+}
+
+LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
+                                const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
+                                int link, const HandObjectOptions& options) {
+  CheckData(model, data, "LinkObjectDistance");
+  if (link < 0 || link >= model.num_links() || model.link(link).hull.empty()) {
+    throw std::invalid_argument("LinkObjectDistance: link " + std::to_string(link) +
+                                " is not a link with a hull");
+  }
+  return LinkDistanceImpl(
+      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      object.distance_field(), options, link);
 }
 
 void HandObjectDistances(const HandModel& model, const HandData& data,
@@ -268,6 +288,8 @@ SelfCollisionChecker::SelfCollisionChecker(const HandModel& model, bool include_
 SelfCollisionChecker::~SelfCollisionChecker() = default;
 SelfCollisionChecker::SelfCollisionChecker(SelfCollisionChecker&&) noexcept = default;
 SelfCollisionChecker& SelfCollisionChecker::operator=(SelfCollisionChecker&&) noexcept = default;
+
+double SelfCollisionChecker::cutoff_m() const { return impl_->cutoff; }
 
 const std::vector<std::pair<int, int>>& SelfCollisionChecker::pairs() const { return impl_->pairs; }
 

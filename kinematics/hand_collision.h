@@ -60,6 +60,11 @@ struct HandObjectOptions {
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out);
+/// The same measure for one link only (it must have a hull).
+/// @throws std::invalid_argument for a link without a hull or out of range.
+LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
+                                const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
+                                int link, const HandObjectOptions& options);
 /// Same against a bare MeshDistanceField (object-frame mesh).
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
@@ -86,6 +91,8 @@ class SelfCollisionChecker {
   void Distances(const HandData& data, std::vector<LinkDistance>* out) const;
   /// Link pairs checked (before the sphere cutoff).
   const std::vector<std::pair<int, int>>& pairs() const;
+  /// Pairs whose bounding spheres are farther apart than this are not reported [m].
+  double cutoff_m() const;
 
  private:
   struct Impl;

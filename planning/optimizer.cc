@@ -135,6 +135,9 @@ class OptimizerRun {
   std::optional<GraspCollector> set_;
   long explore_evaluations_ = 0;
   long consecutive_misses_ = 0;
+  long closing_realizations_ = 0;  // explorer samples realised by closing
+  bool closing_only_ = true;       // every type tried is realised by closing
+  bool phase3_ = false;            // exploring past the answer of a plan without a limit
   double explore_work_ = 0, climb_work_ = 0, ipopt_work_ = 0;
   bool any_force_closure_ = false;
   bool any_contacts_ = false;
@@ -172,15 +175,20 @@ void OptimizerRun::Execute() {
   const taxonomy::HandLayout layout = taxonomy::ComputeHandLayout(hand_);
   for (const taxonomy::GraspType type : request_.GraspTypesToTry()) {
     preforms_.push_back(taxonomy::MakePreforms(request_.virtual_primitive, {type}, layout));
+    for (const taxonomy::Preform& p : preforms_.back()) {
+      closing_only_ = closing_only_ && RealizesByClosing(p);
+    }
   }
   sampler_.emplace(&preforms_, options_.trials_per_chain, options_.perturbation, request_.seed);
-  hand_stage_.emplace(object_, hand_, self_, request_.quality, search_acceptance_, RealizeOptions{},
+  RealizeOptions realize;
+  // A realisation by closing takes many steps: it ends with the time limit, like the search.
+  if (budget_.has_time_limit()) realize.stop = [this]() { return !budget_.TimeLeft(); };
+  hand_stage_.emplace(object_, hand_, self_, request_.quality, search_acceptance_, realize,
                       &budget_, &data_);
   // Phase 1 (every plan): explore. Phase 2: improve the best unlimited_improvements grasps.
   // Phase 3 (only with a limit): the explorer and the improvers share the rest of the budget.
-  bool phase3 = false;
   while (budget_.Left()) {
-    if (!phase3) {
+    if (!phase3_) {
       if (!ExploreDone()) {
         ExploreOne();
         continue;
@@ -192,7 +200,7 @@ void OptimizerRun::Execute() {
       }
       if (Rescue()) continue;
       if (!Limited()) break;
-      phase3 = true;
+      phase3_ = true;
     }
     const int next = NextImprovement(options_.improve_pool);
     if (next >= 0 && ImproveWork() <= options_.improve_share * (ImproveWork() + ExploreWork())) {
@@ -208,6 +216,9 @@ void OptimizerRun::Execute() {
 
 bool OptimizerRun::ExploreDone() {
   if (explore_evaluations_ >= options_.unlimited_max_evaluations) return true;
+  if (closing_only_ && closing_realizations_ >= options_.unlimited_closing_realizations) {
+    return true;
+  }
   if (consecutive_misses_ >= kMaxConsecutiveMisses) return true;
   return !pool_.empty() && explore_evaluations_ >= options_.unlimited_evaluations;
 }
@@ -223,6 +234,15 @@ double OptimizerRun::Bound() const {
 void OptimizerRun::ExploreOne() {
   const auto t0 = internal::QueryBudget::Clock::now();
   const internal::Sample s = sampler_->Next();
+  const bool closing = RealizesByClosing(*s.preform);
+  if (closing && !phase3_) {
+    if (closing_realizations_ >= options_.unlimited_closing_realizations) {
+      sampler_->Report(-4.0);
+      sampler_->EndChain();
+      return;
+    }
+    ++closing_realizations_;
+  }
   const long realizations = hand_stage_->realizations();
   const long evaluations = budget_.evaluations();
   const HandEvaluation e = hand_stage_->Evaluate(*s.preform, s.theta, Bound());
@@ -238,6 +258,7 @@ void OptimizerRun::ExploreOne() {
     c.preform = s.preform;
     c.theta = s.theta;
     c.grasp = *e.grasp;
+    c.climbed = c.polished = closing;  // the closing decides where it touches
     Offer(std::move(c));
   } else if (e.outcome == Outcome::kRayMissed) {
     last_ray_failure_ = e.reason;
@@ -313,6 +334,9 @@ void OptimizerRun::Polish(int index, long max_evaluations) {
   const auto t0 = internal::QueryBudget::Clock::now();
   const double cpu0 = ThreadCpuMs();
   pool_[index].polished = true;
+  // A grasp closed on the object has no pad-on-contact rows for the NLP to hold: the closing
+  // realisation decides its joints.
+  if (RealizesByClosing(*pool_[index].preform)) return;
   if (!polisher_) {
     internal::PolishSettings ps;
     ps.margin.formulation = options_.ipopt_formulation;
@@ -369,7 +393,7 @@ void OptimizerRun::Polish(int index, long max_evaluations) {
 
 void OptimizerRun::OfferRejected(const taxonomy::Preform* preform,
                                  const taxonomy::PreformVector& theta, const HandEvaluation& e) {
-  if (!options_.stages.ipopt || !e.grasp) return;
+  if (!options_.stages.ipopt || !e.grasp || RealizesByClosing(*preform)) return;
   // One start per preform variant (the closest), so the starts differ.
   const auto open = rejected_.begin() + static_cast<std::ptrdiff_t>(rescued_);
   const auto same = std::find_if(open, rejected_.end(),
@@ -582,6 +606,9 @@ bool OptimizerOptions::IsValid(std::string* error) const {
     return fail("unlimited_max_evaluations: must be >= unlimited_evaluations");
   }
   if (unlimited_improvements < 0) return fail("unlimited_improvements: must be >= 0");
+  if (unlimited_closing_realizations < 0) {
+    return fail("unlimited_closing_realizations: must be >= 0");
+  }
   if (rescue_starts < 0) return fail("rescue_starts: must be >= 0");
   if (rescue_max_evaluations < 0) return fail("rescue_max_evaluations: must be >= 0");
   if (!(improve_share >= 0 && improve_share <= 1)) return fail("improve_share: must be in [0, 1]");

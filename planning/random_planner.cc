@@ -66,13 +66,15 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
 
   kinematics::HandData data(hand);
   const kinematics::SelfCollisionChecker self = MakeAcceptanceSelfChecker(hand);
-  quality::RayShootingWorkspace workspace(taxonomy::kMaxPreformContacts,
+  quality::RayShootingWorkspace workspace(kinematics::kNumPads,
                                           std::max(request.quality.cone_edges, 3));
   quality::WrenchFrame frame;
   frame.center = object.center();
   frame.torque_scale = object.torque_scale();
   RealizeOptions realize;
   realize.ik = options.ik;
+  // A realisation by closing takes many steps: it ends with the time limit, like the search.
+  if (budget.has_time_limit()) realize.stop = [&budget]() { return !budget.TimeLeft(); };
   AcceptanceOptions search_acceptance = request.acceptance;
   search_acceptance.exact_penetration = false;     // exact measures of the final grasp only
   search_acceptance.stop_at_first_failure = true;  // a rejected candidate needs only its reason
@@ -136,19 +138,32 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
           last_ray_failure = internal::PreformFailureSentence(contacts.status);
         } else {
           any_contacts = true;
-          // Step 4: force closure and J by ray shooting.
-          for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
-          const quality::RayShootingResult rs =
-              quality::RayShoot(qc.data(), contacts.count, request.quality, frame, &workspace);
+          // Step 4: force closure and J by ray shooting, on the preform's contacts (the realised
+          // grasp keeps them) or, for a grasp closed on the object, on what touches.
+          const bool closing = RealizesByClosing(preform);
+          std::optional<PlannedGrasp> closed;
+          kinematics::IkResult ik;
+          quality::RayShootingResult rs;
+          if (closing) {
+            closed = RealizeByClosing(object, hand, &self, preform, theta, contacts, realize,
+                                      search_acceptance, &data, &ik);
+            result.stats.solver_iterations += ik.iterations;
+            rs = ShootGraspContacts(*closed, request.quality, frame, &workspace);
+          } else {
+            for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
+            rs = quality::RayShoot(qc.data(), contacts.count, request.quality, frame, &workspace);
+          }
           budget.Count();
           result.stats.quality_evaluations = budget.evaluations();
           if (!rs.force_closure) {
             score = rs.J_normalized - 2.0;
           } else {
             any_force_closure = true;
-            kinematics::IkResult ik;
-            PlannedGrasp g = RealizeGrasp(hand, preform, theta, contacts, realize, &data, &ik);
-            result.stats.solver_iterations += ik.iterations;
+            if (!closing) {
+              closed = RealizeGrasp(hand, preform, theta, contacts, realize, &data, &ik);
+              result.stats.solver_iterations += ik.iterations;
+            }
+            PlannedGrasp g = std::move(*closed);
             g.quality.force_closure = rs.force_closure;
             g.quality.J = rs.J;
             g.quality.J_normalized = rs.J_normalized;

@@ -6,11 +6,15 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 
+#include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
 #include "kinematics/inverse_kinematics.h"
+#include "meshes/object_model.h"
 #include "planning/acceptance.h"
+#include "quality/ray_shooting.h"
 #include "taxonomy/preform.h"
 
 namespace trigrasp::planning {
@@ -38,6 +42,14 @@ struct RealizeOptions {
   int touch_rounds = 4;
   /// Stop refining when every link touches within this of its contact [m].
   double touch_tolerance_m = 1e-4;
+  /// CloseFingers: a finger stops closing once a link it moves is within this of the object [m]
+  /// (below AcceptanceOptions::max_surface_distance_m, so the link then holds a contact).
+  double close_tolerance_m = 2e-4;
+  /// CloseFingers: most conservative-advancement steps per closing joint.
+  int close_max_steps = 100;
+  /// CloseFingers: asked before every step; true ends the closing where it is (a plan's time
+  /// limit). Empty: never.
+  std::function<bool()> stop;
 };
 
 /// @brief Solves IK from MakeIkSeed for the preform's pads on the contacts (first with normals,
@@ -50,5 +62,54 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const taxonomy::Pre
                           const taxonomy::PreformVector& theta,
                           const taxonomy::PreformContacts& contacts, const RealizeOptions& options,
                           kinematics::HandData* scratch, kinematics::IkResult* ik);
+
+/// @brief Whether `preform` is realised by closing (RealizeByClosing) rather than by placing
+/// every pad on its contact: its contacts include the palm's. A palm held on the object leaves the
+/// fingers no freedom to put their tips on chosen points (a finger's links meet the object first),
+/// so they wrap instead, the way a power grasp closes.
+bool RealizesByClosing(const taxonomy::Preform& preform);
+
+/// @brief Closes the fingers on the object with the wrist fixed at X_OH, starting from q: for each
+/// finger, each flex joint base to tip whose dof no earlier joint of the finger drives moves that
+/// dof in its closing direction (the joint's closing sign through the coupling multiplier) until
+/// a link the dof moves comes within options.close_tolerance_m of the object or, with `self`, of
+/// a link of another finger or the palm (the pairs `self` checks), or to its limit. Steps are
+/// conservative advancement: the links' signed distances (kinematics::LinkObjectDistance, and
+/// `self`'s hull distances) over a bound on the speed of their farthest point, so no link passes
+/// through the surface or another link between two checks. A joint closed against the object
+/// stays there while the joints after it keep closing (an under-actuated finger wraps). Links
+/// that already penetrate when a joint starts do not move it.
+/// @param self optional self-collision checker (e.g. MakeAcceptanceSelfChecker), may be null.
+/// @param[in,out] scratch HandData for `hand`.
+/// @return the closed q (within the limits).
+Eigen::VectorXd CloseFingers(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                             const kinematics::SelfCollisionChecker* self,
+                             const Eigen::Isometry3d& X_OH, Eigen::VectorXd q,
+                             const RealizeOptions& options, kinematics::HandData* scratch);
+
+/// @brief The realisation of a preform with a palm contact (RealizesByClosing): IK from
+/// MakeIkSeed towards every contact (which sets the wrist's turn about the palm normal and the
+/// spread), then the palm pad placed exactly on its contact with its normal along the contact
+/// normal (backed off along it while a link the closing does not move — the palm, a knuckle —
+/// dips into the object; acceptance then measures the palm pad's distance from its contact),
+/// every flex dof opened to its limit, and CloseFingers (with `self`, may be null). The grasp's
+/// contacts are the palm's (planned) and those of every link that touches (AddTouchingContacts with
+/// `acceptance`), so its quality must be evaluated on them, not on the preform's fingertip points.
+/// @param[out] ik the IK result of the first step.
+PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                              const kinematics::SelfCollisionChecker* self,
+                              const taxonomy::Preform& preform,
+                              const taxonomy::PreformVector& theta,
+                              const taxonomy::PreformContacts& contacts,
+                              const RealizeOptions& options, const AcceptanceOptions& acceptance,
+                              kinematics::HandData* scratch, kinematics::IkResult* ik);
+
+/// @brief Ray-shooting force closure and J of a realised grasp's own contacts (at most
+/// workspace->max_contacts() of them, in order): what a grasp realised by closing is scored by.
+/// Fewer than two contacts are not force closure (the default RayShootingResult).
+quality::RayShootingResult ShootGraspContacts(const PlannedGrasp& grasp,
+                                              const quality::QualityOptions& options,
+                                              const quality::WrenchFrame& frame,
+                                              quality::RayShootingWorkspace* workspace);
 
 }  // namespace trigrasp::planning

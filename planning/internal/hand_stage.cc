@@ -1,6 +1,7 @@
 #include "planning/internal/hand_stage.h"
 
 #include <algorithm>
+#include <optional>
 #include <utility>
 
 #include "planning/internal/plan_messages.h"
@@ -19,7 +20,7 @@ HandStage::HandStage(const meshes::ObjectModel& object, const kinematics::HandMo
       realize_(realize),
       budget_(budget),
       data_(data),
-      workspace_(taxonomy::kMaxPreformContacts, std::max(quality.cone_edges, 3)) {
+      workspace_(kinematics::kNumPads, std::max(quality.cone_edges, 3)) {
   frame_.center = object.center();
   frame_.torque_scale = object.torque_scale();
 }
@@ -31,10 +32,23 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
     e.reason = PreformFailureSentence(contacts_.status);
     return e;
   }
-  const int n = contacts_.count;
-  for (int i = 0; i < n; ++i) cs_[i] = contacts_.contacts[i].contact;
-  const quality::RayShootingResult rs =
-      quality::RayShoot(cs_.data(), n, quality_, frame_, &workspace_);
+  // A grasp closed on the object is scored on what touches; any other keeps the preform's
+  // contacts, so those are scored before the (costly) realisation.
+  const bool closing = RealizesByClosing(preform);
+  std::optional<PlannedGrasp> realized;
+  kinematics::IkResult ik;
+  quality::RayShootingResult rs;
+  if (closing) {
+    realized = RealizeByClosing(object_, hand_, &self_, preform, theta, contacts_, realize_,
+                                acceptance_, data_, &ik);
+    ++realizations_;
+    ik_iterations_ += ik.iterations;
+    rs = ShootGraspContacts(*realized, quality_, frame_, &workspace_);
+  } else {
+    const int n = contacts_.count;
+    for (int i = 0; i < n; ++i) cs_[i] = contacts_.contacts[i].contact;
+    rs = quality::RayShoot(cs_.data(), n, quality_, frame_, &workspace_);
+  }
   budget_->Count();
   e.J = rs.J;
   e.J_normalized = rs.J_normalized;
@@ -50,10 +64,12 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
     e.reason = "J not above the best accepted";
     return e;
   }
-  kinematics::IkResult ik;
-  PlannedGrasp g = RealizeGrasp(hand_, preform, theta, contacts_, realize_, data_, &ik);
-  ++realizations_;
-  ik_iterations_ += ik.iterations;
+  if (!closing) {
+    realized = RealizeGrasp(hand_, preform, theta, contacts_, realize_, data_, &ik);
+    ++realizations_;
+    ik_iterations_ += ik.iterations;
+  }
+  PlannedGrasp g = std::move(*realized);
   e.ik_residual_m = ik.max_residual_m;
   g.quality.force_closure = true;
   g.quality.J = rs.J;

@@ -118,9 +118,10 @@ TEST(PlanCommandTest, RandomPlannerContractOutput) {
   ExpectQualityOfItsContacts(j, "box");
 }
 
-// A palm-supported pinch wrapping an 8 cm ball (optimiser, seed 2): besides the planned tips and
-// palm, each finger's inner link rests on the ball, and each reports its contact (on the ball's
-// surface with its inward normal); the reported quality is `trigrasp quality` on all seven.
+// A palm-supported pinch wrapping an 8 cm ball (optimiser, seed 2): the palm holds its planned
+// contact and the fingers close until they touch, so each finger's inner link rests on the ball
+// and reports its contact (on the ball's surface with its inward normal); the reported quality is
+// `trigrasp quality` on every contact.
 TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
   const CommandRun r =
       Trigrasp("plan sphere:0.08 --grasp-type palm_supported_pinch --seed 2 --quiet", "wrap");
@@ -131,7 +132,7 @@ TEST(PlanCommandTest, InnerLinksRestingOnTheObjectReportTheirContacts) {
   for (const auto& c : g["contacts"]) {
     const std::string link = c["link"].get<std::string>();
     if (link != "bh_finger_12_link" && link != "bh_finger_22_link" && link != "bh_finger_32_link") {
-      continue;  // the preform's tips and palm
+      continue;  // the palm and the fingertips
     }
     ++touching;
     // On the ball (radius 0.08 about the origin) within the surface tolerance, normal inward.

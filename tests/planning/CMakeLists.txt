@@ -1,6 +1,6 @@
-# Tests of planning/: the request, the front door, acceptance, the random planner, the optimiser;
-# two threads planning at once
-# on shared models (scripts/tsan runs the concurrency tests under TSan).
+# Tests of planning/: the request, the front door, acceptance, realisation by closing, the random
+# planner, the optimiser; two threads planning at once on shared models (scripts/tsan runs the
+# concurrency tests under TSan).
 trigrasp_test(planning_plan_request_test SOURCES plan_request_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_planner_test SOURCES planner_test.cc DEPS trigrasp::planning)
 trigrasp_test(planning_plan_messages_test SOURCES plan_messages_test.cc DEPS trigrasp::planning)
@@ -22,3 +22,4 @@ if(TRIGRASP_BUILD_BENCHMARKS AND TRIGRASP_WITH_MUJOCO)
   set_tests_properties(planner_benchmark_smoke PROPERTIES TIMEOUT 900)
 endif()
 trigrasp_test(planning_grasp_nlp_test SOURCES grasp_nlp_test.cc DEPS trigrasp::planning)
+trigrasp_test(planning_close_fingers_test SOURCES close_fingers_test.cc DEPS trigrasp::planning)

@@ -350,15 +350,15 @@ TEST(OptimizerTest, IpoptStageRunsEndToEnd) {
   }
 }
 
-// The KG-3 has one joint per finger: on the 5 cm sphere no inverse-kinematics realisation of
-// the explored preforms reaches its contacts (its fingertip links, straight and tilted, touch
-// 19-45 mm from them). With nothing accepted, the Ipopt stage starts from the closest rejected
-// realisations and moves preform, wrist and joints together; without those starts the plan
-// stays unreachable, so the accepted grasp is theirs.
+// The KG-3 has one joint per finger: on the 4 cm sphere no inverse-kinematics realisation of
+// the explored spherical preforms passes acceptance (the closest digs a link 1.7 mm in with a
+// pad 1.4 mm off its contact). With nothing accepted, the Ipopt stage starts from the closest
+// rejected realisations and moves preform, wrist and joints together; without those starts the
+// plan stays unreachable, so the accepted grasp is theirs.
 TEST(OptimizerTest, IpoptStageRescuesAHandWhoseRealisationsAllMiss) {
   const kinematics::HandModel kg3 = kinematics::LoadHand("kg3");
-  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.05");
-  const PlanRequest request = MakePlanRequest(object, kg3);
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  const PlanRequest request = MakePlanRequest(object, kg3, {taxonomy::GraspType::kSpherical});
   OptimizerOptions without;
   without.rescue_starts = 0;
   const OptimizerResult before = PlanOptimize(request, without);

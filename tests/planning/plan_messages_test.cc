@@ -59,8 +59,8 @@ TEST(PlanMessages, HardRequestsGiveSentencesThatAgreeWithTheStatus) {
       {"sphere:0.001", {}},                                    // too small for the checks
       {"box:1,1,1", {}},                                       // far wider than the hand
       {"sphere:0.2", {}, 0.5, 100},                            // wider than the hand
-      {"sphere:0.035", {GraspType::kPalmSupportedPinch}},      // the palm cannot reach it
-      {"cone:0.04,0,0.15", {GraspType::kPalmSupportedPinch}},  // nor this sharp cone
+      {"sphere:0.035", {GraspType::kPalmSupportedPinch}},      // the hand wraps it
+      {"cone:0.04,0,0.15", {GraspType::kPalmSupportedPinch}},  // not this sharp cone
       {"sphere:0.04", {}, 0.0},                                // no friction
       {"cup", {}, 0.5, 1},                                     // one evaluation
       {"cup", {}, 0.5, 5},                                     // five

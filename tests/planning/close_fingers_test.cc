@@ -1,0 +1,141 @@
+// Realisation by closing: CloseFingers stops each closing joint at the first touch (backing it off
+// clears the object, closing it further digs in), and the palm-supported pinch, realised that way,
+// is accepted on small round objects by both planners with the palm and at least two fingers
+// touching.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/hand_collision.h"
+#include "kinematics/hand_data.h"
+#include "meshes/object_model.h"
+#include "planning/plan_request.h"
+#include "planning/planner.h"
+#include "planning/realize.h"
+#include "tests/planning/planning_test_util.h"
+
+namespace trigrasp::planning {
+namespace {
+
+using testing::Barrett8;
+
+// Smallest signed distance to the object of the links a dof moves (the measure CloseFingers and
+// acceptance use), at q.
+double MovedLinksDistance(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                          const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& q, int dof) {
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
+  std::vector<char> moved(hand.num_links(), 0);
+  double d = std::numeric_limits<double>::infinity();
+  kinematics::HandObjectOptions options;
+  for (int l = 0; l < hand.num_links(); ++l) {
+    const int j = hand.link(l).joint;
+    moved[l] = (j >= 0 && hand.joint_dof()[j] == dof && hand.joint_multiplier()[j] != 0) ||
+               (hand.link(l).parent >= 0 && moved[hand.link(l).parent]);
+    if (!moved[l] || hand.link(l).hull.empty()) continue;
+    d = std::min(d, kinematics::LinkObjectDistance(hand, data, X_OH, object, l, options).distance);
+  }
+  return d;
+}
+
+// The hand with its palm pad on the top pole of a ball of radius r centred at the origin, the
+// pad normal pointing down into it.
+Eigen::Isometry3d PalmOnPole(const kinematics::HandModel& hand, double r) {
+  kinematics::HandData data(hand);
+  kinematics::ForwardKinematics(hand, hand.q_reference(), &data, kinematics::FkLevel::kPoses);
+  const kinematics::PadKinematics& pad = data.pads[static_cast<int>(kinematics::PadId::kPalm)];
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
+  X_OH.linear() =
+      Eigen::Quaterniond::FromTwoVectors(pad.nhat_HP, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_OH.translation() = Eigen::Vector3d(0, 0, r) - X_OH.linear() * pad.p_HP;
+  return X_OH;
+}
+
+TEST(CloseFingers, EachClosingJointStopsAtItsFirstTouch) {
+  const kinematics::HandModel& hand = Barrett8();
+  const double r = 0.04;
+  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
+  const Eigen::Isometry3d X_OH = PalmOnPole(hand, r);
+  const RealizeOptions options;
+  kinematics::HandData data(hand);
+  // Open hand: every flex dof at the limit it opens towards.
+  Eigen::VectorXd open = hand.q_reference();
+  std::vector<int> flex_dofs;
+  for (const kinematics::Finger& f : hand.fingers()) {
+    for (std::size_t k = 0; k < f.flex_joints.size(); ++k) {
+      const int j = f.flex_joints[k];
+      const int dof = hand.joint_dof()[j];
+      const int dir = hand.joint_multiplier()[j] > 0 ? f.closing_signs[k] : -f.closing_signs[k];
+      open[dof] = dir > 0 ? hand.q_lower()[dof] : hand.q_upper()[dof];
+      flex_dofs.push_back(dof);
+    }
+  }
+  ASSERT_EQ(flex_dofs.size(), 6u);  // barrett8: two independent flex joints per finger
+  const Eigen::VectorXd q = CloseFingers(object, hand, nullptr, X_OH, open, options, &data);
+  ASSERT_TRUE(hand.WithinLimits(q, 1e-12));
+  for (const int dof : flex_dofs) {
+    SCOPED_TRACE("dof " + hand.dof_names()[dof]);
+    // On a 4 cm ball under the palm every joint closes onto it, none reaches its limit.
+    ASSERT_GT(q[dof], hand.q_lower()[dof] + 0.1);
+    ASSERT_LT(q[dof], hand.q_upper()[dof] - 0.1);
+    // Touching within the tolerance, never deeper than half of it past the surface... by the
+    // conservative step rule it cannot overshoot at all, but the sample measure may drop slightly
+    // below zero where the nearest sample changes between steps.
+    const double d = MovedLinksDistance(object, hand, X_OH, q, dof);
+    EXPECT_LE(d, options.close_tolerance_m);
+    EXPECT_GE(d, -options.close_tolerance_m);
+    // The first touch: a little less closed is clear of the ball, a little more digs in (the
+    // joint turns links 7-14 cm long, so 0.02 rad moves their tips by about 2 mm).
+    Eigen::VectorXd back = q, further = q;
+    back[dof] -= 0.01;
+    further[dof] += 0.02;
+    EXPECT_GT(MovedLinksDistance(object, hand, X_OH, back, dof), 0.0);
+    EXPECT_LT(MovedLinksDistance(object, hand, X_OH, further, dof), -options.close_tolerance_m);
+  }
+}
+
+TEST(CloseFingers, PalmSupportedPinchWrapsSmallRoundObjects) {
+  const kinematics::HandModel& hand = Barrett8();
+  for (const char* spec :
+       {"sphere:0.03", "sphere:0.06", "cylinder:0.025,0.1", "cylinder:0.04,0.12"}) {
+    const meshes::ObjectModel object = meshes::LoadObject(spec);
+    const PlanRequest request =
+        MakePlanRequest(object, hand, {taxonomy::GraspType::kPalmSupportedPinch});
+    for (const PlannerKind planner : {PlannerKind::kOptimize, PlannerKind::kRandom}) {
+      SCOPED_TRACE(std::string(spec) + ", " + std::string(PlannerKindName(planner)));
+      PlannerOptions options;
+      options.planner = planner;
+      const PlanResult r = Plan(request, options);
+      ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+      const PlannedGrasp& g = *r.grasp;
+      EXPECT_EQ(g.type, taxonomy::GraspType::kPalmSupportedPinch);
+      ASSERT_FALSE(g.contacts.empty());
+      EXPECT_EQ(g.contacts[0].pad, kinematics::PadId::kPalm);
+      EXPECT_TRUE(g.contacts[0].planned);
+      std::set<std::string> fingers;
+      for (const GraspContact& c : g.contacts) {
+        // Every contact on the surface (the acceptance band), its normal the inward one.
+        const meshes::SignedDistanceResult s = object.SignedDistance(c.p_OC);
+        EXPECT_LE(std::abs(s.distance), request.acceptance.max_surface_distance_m) << c.link;
+        EXPECT_GT(c.nhat_OC.dot(-s.gradient.normalized()), 0.99) << c.link;
+        if (c.pad != kinematics::PadId::kPalm) fingers.insert(c.finger);
+      }
+      // At least two fingers wrap onto the object (on a thin cylinder a finger may close onto
+      // another finger instead, where the closing stops it).
+      EXPECT_GE(fingers.size(), 2u);
+      EXPECT_GT(g.quality.J, 0.0);
+      EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
+      EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp::planning

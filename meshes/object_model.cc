@@ -178,11 +178,6 @@ const std::optional<Primitive>& ObjectModel::analytic() const { return impl_->an
 const MeshRayCaster& ObjectModel::ray_caster() const { return *Queries(*impl_).caster; }
 const MeshDistanceField& ObjectModel::distance_field() const { return *Queries(*impl_).field; }
 
-void ObjectModel::VerticesWithin(const Eigen::Vector3d& p_OQ, double radius,
-                                 std::vector<int>* out) const {
-  distance_field().VerticesWithin(p_OQ, radius, out);
-}
-
 std::optional<RayHit> ObjectModel::CastRay(const Eigen::Vector3d& origin,
                                            const Eigen::Vector3d& dir, double t_max) const {
   if (impl_->analytic) return IntersectRay(*impl_->analytic, origin, dir, t_max);

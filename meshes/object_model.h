@@ -70,10 +70,6 @@ class ObjectModel {
   /// @brief Signed distance (< 0 inside), gradient and closest point; exact for primitives.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ) const;
 
-  /// @brief Appends to *out the mesh() vertices that triangles use within `radius` of p_OQ
-  /// (MeshDistanceField::VerticesWithin on distance_field(); unsorted, *out not cleared).
-  void VerticesWithin(const Eigen::Vector3d& p_OQ, double radius, std::vector<int>* out) const;
-
   /// The analytic primitive when built from one.
   const std::optional<Primitive>& analytic() const;
 

@@ -170,34 +170,6 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
   return r;
 }
 
-void MeshDistanceField::VerticesWithin(const Eigen::Vector3d& p_O, double radius,
-                                       std::vector<int>* out) const {
-  const Impl& m = *impl_;
-  if (m.vertex_tree.empty() || !(radius >= 0)) return;
-  const double r2 = radius * radius;
-  // Boxes are pruned against r2 plus a relative margin far above the round-off of the two
-  // squared distances, so every vertex that passes the exact test below is reached.
-  const double prune2 = r2 * (1 + 1e-12) + 1e-300;
-  const auto& nodes = m.vertex_tree.nodes();
-  std::array<int, internal::AabbTree::kMaxDepth + 2> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const internal::AabbTree::Node& node = nodes[stack[--top]];
-    if (internal::SquaredDistanceToBox(node.box, p_O) > prune2) continue;
-    if (node.left >= 0) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
-      continue;
-    }
-    for (int i = node.begin; i < node.end; ++i) {
-      const int v = m.tree_vertex[i];
-      const Eigen::Vector3d p = m.mesh->vertices.col(v);
-      if ((p - p_O).squaredNorm() <= r2) out->push_back(v);
-    }
-  }
-}
-
 namespace {
 
 // The faces of a polytope that bound it in the 14 directions of a 14-DOP (the axes and the cube
@@ -323,7 +295,9 @@ void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
   const Impl& m = *impl_;
   if (m.vertex_tree.empty() || !(radius >= 0)) return;
   const double r2 = radius * radius;
-  const double prune2 = r2 * (1 + 1e-12) + 1e-300;  // as in VerticesWithin
+  // Boxes are pruned against r2 plus a relative margin far above the round-off of the two
+  // squared distances, so every vertex that passes the exact test below is reached.
+  const double prune2 = r2 * (1 + 1e-12) + 1e-300;
   // A box whose depth bound (DepthBound: never below a computed depth, i.e. minus a lower bound
   // of the computed largest plane value) is at most -below holds no vertex with a value below
   // `below`.

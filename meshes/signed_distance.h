@@ -63,11 +63,6 @@ class MeshDistanceField {
                                         const Eigen::AlignedBox3d& bounds_O,
                                         double min_depth = 0) const;
 
-  /// @brief Appends to *out the mesh vertices that triangles use within `radius` of p_O, i.e.
-  /// with (vertex - p_O).squaredNorm() <= radius^2, in tree order (unsorted; *out is not
-  /// cleared). Cost grows with the tree depth and the vertices found, not with the mesh.
-  void VerticesWithin(const Eigen::Vector3d& p_O, double radius, std::vector<int>* out) const;
-
   /// @brief Appends to *out, as (value, vertex) pairs, the mesh vertices that triangles use that
   /// lie within `radius` of center_O and whose largest plane value
   /// math::MaxPlaneValue(planes_S, X_SO * vertex) is below `below`: the vertices near a convex

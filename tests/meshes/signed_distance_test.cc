@@ -80,58 +80,6 @@ Eigen::Matrix4Xd FacePlanes(const TriangleMesh& hull) {
   return planes;
 }
 
-// Random hulls (30 or 300 points in a 2.5 cm ball around a random scan vertex; the larger ones
-// have hundreds of faces, as link hulls do, far more than the search prunes boxes with) at random
-// poses against the mug, whose rim and handle are the thin features this query exists for: the
-// tree search returns exactly the brute-force maximum over every vertex of the minimum over the
-// planes (same arithmetic, so equal to the last bit), and min_depth only hides shallower answers.
-// Vertices within a radius: the tree query returns exactly the used vertices a brute-force scan
-// with the same test selects, also for a ball whose radius equals a vertex's distance (the
-// boundary is included) and for balls that hold no vertex or every vertex; unused ones never.
-TEST(MeshDistanceFieldTest, VerticesWithinEqualsBruteForce) {
-  TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
-  const int unused = mesh.num_vertices();  // an extra vertex no triangle uses, inside the mug
-  mesh.vertices.conservativeResize(3, unused + 1);
-  mesh.vertices.col(unused) = mesh.vertices.rowwise().mean();
-  const MeshDistanceField field(mesh);
-  std::vector<bool> used(mesh.num_vertices(), false);
-  for (int t = 0; t < mesh.num_triangles(); ++t) {
-    for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = true;
-  }
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_int_distribution<int> pick(0, unused - 1);
-  int found = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d c =
-        mesh.vertices.col(pick(rng)) + 0.01 * Eigen::Vector3d(n(rng), n(rng), n(rng));
-    double radius = 0.04 * std::abs(n(rng));
-    if (trial % 4 == 1) radius = (Eigen::Vector3d(mesh.vertices.col(pick(rng))) - c).norm();
-    if (trial == 2) radius = 10;  // every vertex
-    if (trial == 3) radius = 0;   // none, almost surely
-    std::vector<int> brute;
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      const Eigen::Vector3d p = mesh.vertices.col(v);
-      if (used[v] && (p - c).squaredNorm() <= radius * radius) brute.push_back(v);
-    }
-    std::vector<int> tree = {-7};  // appended to, not cleared
-    field.VerticesWithin(c, radius, &tree);
-    ASSERT_FALSE(tree.empty());
-    EXPECT_EQ(tree.front(), -7);
-    tree.erase(tree.begin());
-    std::sort(tree.begin(), tree.end());
-    EXPECT_EQ(tree, brute) << "trial " << trial;
-    if (trial % 4 == 1) {
-      EXPECT_FALSE(brute.empty()) << "trial " << trial;
-    }
-    if (trial == 2) {
-      EXPECT_EQ(static_cast<int>(tree.size()), unused);
-    }
-    found += static_cast<int>(brute.size());
-  }
-  EXPECT_GT(found, 1000);
-}
-
 // Vertices near a convex polytope: the tree query returns exactly the (value, vertex) pairs of a
 // brute-force scan with the same ball and plane-value tests, for random hulls of random poses,
 // thresholds below, at and above zero (inside, touching, near), and balls that cut the set.
@@ -174,6 +122,11 @@ TEST(MeshDistanceFieldTest, VerticesNearPolytopeEqualsBruteForce) {
   EXPECT_GT(cut_by_ball, 0);
 }
 
+// Random hulls (30 or 300 points in a 2.5 cm ball around a random scan vertex; the larger ones
+// have hundreds of faces, as link hulls do, far more than the search prunes boxes with) at random
+// poses against the mug, whose rim and handle are the thin features this query exists for: the
+// tree search returns exactly the brute-force maximum over every vertex of the minimum over the
+// planes (same arithmetic, so equal to the last bit), and min_depth only hides shallower answers.
 TEST(MeshDistanceFieldTest, DeepestVertexInsideEqualsBruteForce) {
   const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
   const MeshDistanceField field(mesh);

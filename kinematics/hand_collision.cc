@@ -236,6 +236,10 @@ struct SelfCollisionChecker::Impl {
   double cutoff = 0.01;
   std::vector<std::shared_ptr<fcl::Convexd>> shapes;  // per link (null without hull)
   std::vector<std::pair<int, int>> pairs;
+
+  // Appends pair (a, b)'s LinkDistance to *out: exact (FCL) within the sphere cutoff; beyond it
+  // the sphere gap when `bounds`, else nothing.
+  void Pair(const HandData& data, int a, int b, bool bounds, std::vector<LinkDistance>* out) const;
 };
 
 SelfCollisionChecker::SelfCollisionChecker(const HandModel& model, bool include_palm,
@@ -294,36 +298,63 @@ double SelfCollisionChecker::cutoff_m() const { return impl_->cutoff; }
 const std::vector<std::pair<int, int>>& SelfCollisionChecker::pairs() const { return impl_->pairs; }
 
 void SelfCollisionChecker::Distances(const HandData& data, std::vector<LinkDistance>* out) const {
-  const HandModel& model = *impl_->model;
-  CheckData(model, data, "SelfCollisionChecker::Distances");
+  CheckData(*impl_->model, data, "SelfCollisionChecker::Distances");
   out->clear();
-  fcl::DistanceRequestd request(true, true);  // nearest points, signed distance
+  for (const auto& [a, b] : impl_->pairs) impl_->Pair(data, a, b, /*bounds=*/false, out);
+}
+
+void SelfCollisionChecker::BoundedDistances(const HandData& data, const std::vector<char>& links,
+                                            std::vector<LinkDistance>* out) const {
+  CheckData(*impl_->model, data, "SelfCollisionChecker::BoundedDistances");
+  if (links.size() != static_cast<std::size_t>(impl_->model->num_links())) {
+    throw std::invalid_argument("SelfCollisionChecker::BoundedDistances: links has " +
+                                std::to_string(links.size()) + " entries for " +
+                                std::to_string(impl_->model->num_links()) + " links");
+  }
+  out->clear();
   for (const auto& [a, b] : impl_->pairs) {
-    const LinkHull& ha = model.link(a).hull;
-    const LinkHull& hb = model.link(b).hull;
-    const Eigen::Vector3d ca = data.X_HL[a] * ha.center, cb = data.X_HL[b] * hb.center;
-    const double gap = (ca - cb).norm() - ha.radius - hb.radius;
-    if (gap > impl_->cutoff) continue;
-    fcl::DistanceResultd result;
-    const fcl::Transform3d Ta(data.X_HL[a].matrix()), Tb(data.X_HL[b].matrix());
-    fcl::distance(impl_->shapes[a].get(), Ta, impl_->shapes[b].get(), Tb, request, result);
-    LinkDistance d;
-    d.link = a;
-    d.other_link = b;
-    d.distance = result.min_distance;
-    d.p_link = result.nearest_points[0];
-    d.p_other = result.nearest_points[1];
+    if (links[a] || links[b]) impl_->Pair(data, a, b, /*bounds=*/true, out);
+  }
+}
+
+void SelfCollisionChecker::Impl::Pair(const HandData& data, int a, int b, bool bounds,
+                                      std::vector<LinkDistance>* out) const {
+  const LinkHull& ha = model->link(a).hull;
+  const LinkHull& hb = model->link(b).hull;
+  const Eigen::Vector3d ca = data.X_HL[a] * ha.center, cb = data.X_HL[b] * hb.center;
+  const double gap = (ca - cb).norm() - ha.radius - hb.radius;
+  LinkDistance d;
+  d.link = a;
+  d.other_link = b;
+  if (gap > cutoff) {
+    if (!bounds) return;
+    const Eigen::Vector3d dir = (ca - cb).normalized();
+    d.distance = gap;
+    d.p_link = ca - ha.radius * dir;
+    d.p_other = cb + hb.radius * dir;
     d.p_L = data.X_HL[a].inverse() * d.p_link;
     d.p_other_L = data.X_HL[b].inverse() * d.p_other;
-    Eigen::Vector3d dir = d.p_link - d.p_other;
-    if (dir.norm() < 1e-12) dir = ca - cb;
-    dir.normalize();
-    // Separated: p_a - p_b points away from b. Penetrating: the witness difference may point
-    // either way; take the sense that separates the hull centres.
-    if (d.distance < 0 && dir.dot(ca - cb) < 0) dir = -dir;
     d.direction = dir;
     out->push_back(d);
+    return;
   }
+  const fcl::DistanceRequestd request(true, true);  // nearest points, signed distance
+  fcl::DistanceResultd result;
+  const fcl::Transform3d Ta(data.X_HL[a].matrix()), Tb(data.X_HL[b].matrix());
+  fcl::distance(shapes[a].get(), Ta, shapes[b].get(), Tb, request, result);
+  d.distance = result.min_distance;
+  d.p_link = result.nearest_points[0];
+  d.p_other = result.nearest_points[1];
+  d.p_L = data.X_HL[a].inverse() * d.p_link;
+  d.p_other_L = data.X_HL[b].inverse() * d.p_other;
+  Eigen::Vector3d dir = d.p_link - d.p_other;
+  if (dir.norm() < 1e-12) dir = ca - cb;
+  dir.normalize();
+  // Separated: p_a - p_b points away from b. Penetrating: the witness difference may point
+  // either way; take the sense that separates the hull centres.
+  if (d.distance < 0 && dir.dot(ca - cb) < 0) dir = -dir;
+  d.direction = dir;
+  out->push_back(d);
 }
 
 }  // namespace trigrasp::kinematics

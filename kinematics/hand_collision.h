@@ -89,6 +89,12 @@ class SelfCollisionChecker {
 
   /// Appends one LinkDistance per close pair to *out (cleared first).
   void Distances(const HandData& data, std::vector<LinkDistance>* out) const;
+  /// Like Distances, for the pairs that include a link with links[l] != 0 only, and every such
+  /// pair reported: one whose bounding spheres are farther apart than cutoff_m carries that sphere
+  /// gap (a lower bound of its distance, > cutoff_m) instead of the exact distance, with witness
+  /// points on the spheres. For motions that need a bound on every pair (conservative advancement).
+  void BoundedDistances(const HandData& data, const std::vector<char>& links,
+                        std::vector<LinkDistance>* out) const;
   /// Link pairs checked (before the sphere cutoff).
   const std::vector<std::pair<int, int>>& pairs() const;
   /// Pairs whose bounding spheres are farther apart than this are not reported [m].

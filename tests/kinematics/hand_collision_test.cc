@@ -7,7 +7,9 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_model.h"
@@ -369,6 +371,59 @@ TEST(HandCollision, Barrett8SelfDistanceWitnessesLieOnTheHulls) {
       }
     }
   }
+}
+
+// BoundedDistances, against a checker without cutoff (every pair by FCL): a pair with a link in
+// the mask and within the cutoff reports the same FCL distance as Distances; one beyond it reports
+// its bounding-sphere gap, which exceeds the cutoff and does not exceed the exact distance (the
+// hulls lie inside their spheres); pairs without a masked link are absent.
+TEST(HandCollision, BoundedSelfDistancesAreExactNearAndLowerBoundsFar) {
+  const HandModel m = LoadHand("barrett8");
+  const double cutoff = 0.01;
+  const SelfCollisionChecker checker(m, true, cutoff);
+  const SelfCollisionChecker exact(m, true, std::numeric_limits<double>::infinity());
+  ASSERT_EQ(checker.pairs(), exact.pairs());
+  HandData d(m);
+  std::mt19937_64 rng(7);
+  std::vector<LinkDistance> bounded, all;
+  int near = 0, far = 0;
+  for (int t = 0; t < 20; ++t) {
+    Eigen::VectorXd q(m.num_dofs());
+    for (int i = 0; i < m.num_dofs(); ++i) {
+      q[i] = std::uniform_real_distribution<double>(m.q_lower()[i], m.q_upper()[i])(rng);
+    }
+    ForwardKinematics(m, q, &d);
+    std::vector<char> mask(m.num_links(), 0);
+    for (int l = 0; l < m.num_links(); ++l) mask[l] = (l + t) % 3 == 0;
+    checker.BoundedDistances(d, mask, &bounded);
+    exact.Distances(d, &all);
+    std::size_t expected = 0;
+    for (const LinkDistance& x : all) expected += mask[x.link] || mask[x.other_link];
+    ASSERT_EQ(bounded.size(), expected);
+    std::size_t k = 0;
+    for (const LinkDistance& x : all) {
+      if (!mask[x.link] && !mask[x.other_link]) continue;
+      const LinkDistance& b = bounded[k++];
+      ASSERT_EQ(b.link, x.link);
+      ASSERT_EQ(b.other_link, x.other_link);
+      const LinkHull& ha = m.link(x.link).hull;
+      const LinkHull& hb = m.link(x.other_link).hull;
+      const double gap = (d.X_HL[x.link] * ha.center - d.X_HL[x.other_link] * hb.center).norm() -
+                         ha.radius - hb.radius;
+      if (gap > cutoff) {
+        ++far;
+        EXPECT_DOUBLE_EQ(b.distance, gap);
+        EXPECT_LE(b.distance, x.distance + 1e-9);
+      } else {
+        ++near;
+        EXPECT_DOUBLE_EQ(b.distance, x.distance);
+      }
+    }
+  }
+  EXPECT_GT(near, 0);
+  EXPECT_GT(far, 0);
+  EXPECT_THROW(checker.BoundedDistances(d, std::vector<char>(2, 1), &bounded),
+               std::invalid_argument);
 }
 
 // The KG-3's proximal travel is limited by the fingers meeting (kg3.json: the meshes first

@@ -51,6 +51,81 @@ double SpeedBound(const kinematics::HandModel& hand, const kinematics::HandData&
   return speed;
 }
 
+// CloseFingers' measure of one closing dof at q: the smallest distance d of a link the dof moves
+// to the object or (with `self`) to a link of another finger or the palm, and the conservative
+// step: the dof's travel within which no moved link can close d - tol / 2 (a distance over a bound
+// on the speed of the link's farthest point). Holds the per-dof link set and per-query buffers.
+class ClosingMeasure {
+ public:
+  struct Result {
+    double d = std::numeric_limits<double>::infinity();
+    double safe_step = std::numeric_limits<double>::infinity();
+    double fastest = 0;  // the largest speed bound of a moved link [m/rad or m/m]
+  };
+
+  ClosingMeasure(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                 const kinematics::SelfCollisionChecker* self, const Eigen::Isometry3d& X_OH,
+                 double tol, kinematics::HandData* scratch)
+      : object_(object), hand_(hand), self_(self), X_OH_(X_OH), tol_(tol), scratch_(scratch) {
+    // Farther links and sample groups give a cheap lower bound, all conservative advancement
+    // needs; below it distances are exact (self-collision pairs are exact below the checker's
+    // own, larger cutoff).
+    options_.cutoff_m = std::max(10 * tol, 1e-3);
+    exact_below_m_ =
+        self == nullptr ? options_.cutoff_m : std::min(options_.cutoff_m, self->cutoff_m());
+    speed_.resize(hand.num_links());
+  }
+
+  void SetDof(int dof) {
+    dof_ = dof;
+    MovedLinks(hand_, dof, &moved_);
+  }
+
+  // Distances below this are exact minima (above it they may be lower bounds) [m].
+  double exact_below_m() const { return exact_below_m_; }
+
+  Result At(const Eigen::VectorXd& q) {
+    kinematics::ForwardKinematics(hand_, q, scratch_, kinematics::FkLevel::kPoses);
+    Result r;
+    double& fastest = r.fastest;
+    for (int l = 0; l < hand_.num_links(); ++l) {
+      speed_[l] = 0;
+      if (!moved_[l] || hand_.link(l).hull.empty()) continue;
+      const double dl =
+          kinematics::LinkObjectDistance(hand_, *scratch_, X_OH_, object_, l, options_).distance;
+      r.d = std::min(r.d, dl);
+      speed_[l] = SpeedBound(hand_, *scratch_, dof_, l);
+      fastest = std::max(fastest, speed_[l]);
+      if (speed_[l] > 0) r.safe_step = std::min(r.safe_step, (dl - 0.5 * tol_) / speed_[l]);
+    }
+    if (self_ != nullptr && fastest > 0) {
+      // Every pair with a moved link: exact near, its bounding-sphere gap (a lower bound) far.
+      self_->BoundedDistances(*scratch_, moved_, &pairs_);
+      for (const kinematics::LinkDistance& p : pairs_) {
+        const double speed = speed_[p.link] + speed_[p.other_link];
+        if (speed <= 0) continue;  // a moved link without a hull
+        r.d = std::min(r.d, p.distance);
+        r.safe_step = std::min(r.safe_step, (p.distance - 0.5 * tol_) / speed);
+      }
+    }
+    return r;
+  }
+
+ private:
+  const meshes::ObjectModel& object_;
+  const kinematics::HandModel& hand_;
+  const kinematics::SelfCollisionChecker* self_;
+  const Eigen::Isometry3d X_OH_;
+  const double tol_;
+  kinematics::HandData* scratch_;
+  kinematics::HandObjectOptions options_;
+  double exact_below_m_ = 0;
+  int dof_ = -1;
+  std::vector<char> moved_;
+  std::vector<double> speed_;
+  std::vector<kinematics::LinkDistance> pairs_;
+};
+
 }  // namespace
 
 IkSeed MakeIkSeed(const kinematics::HandModel& hand, const taxonomy::Preform& preform,
@@ -146,12 +221,8 @@ Eigen::VectorXd CloseFingers(const meshes::ObjectModel& object, const kinematics
                              const Eigen::Isometry3d& X_OH, Eigen::VectorXd q,
                              const RealizeOptions& options, kinematics::HandData* scratch) {
   const double tol = options.close_tolerance_m;
-  kinematics::HandObjectOptions hoo;
-  // Farther links and sample groups give a cheap lower bound, all conservative advancement needs.
-  hoo.cutoff_m = std::max(10 * tol, 1e-3);
-  std::vector<char> moved;
+  ClosingMeasure measure(object, hand, self, X_OH, tol, scratch);
   std::vector<char> done(hand.num_dofs(), 0);
-  std::vector<kinematics::LinkDistance> pairs;
   for (const kinematics::Finger& finger : hand.fingers()) {
     for (std::size_t k = 0; k < finger.flex_joints.size(); ++k) {
       const int j = finger.flex_joints[k];
@@ -159,42 +230,54 @@ Eigen::VectorXd CloseFingers(const meshes::ObjectModel& object, const kinematics
       if (hand.joint_multiplier()[j] == 0 || done[dof]) continue;
       done[dof] = 1;
       const int dir = ClosingDirection(hand, finger, static_cast<int>(k));
-      const double limit = dir > 0 ? hand.q_upper()[dof] : hand.q_lower()[dof];
-      MovedLinks(hand, dof, &moved);
+      const double span = dir * ((dir > 0 ? hand.q_upper()[dof] : hand.q_lower()[dof]) - q[dof]);
+      const double q0 = q[dof];
+      measure.SetDof(dof);
+      // Progress t along the closing direction; (t_prev, d_prev) the previous accepted measure
+      // and (t_over, d_over) the nearest known overshoot (a link penetrates), when there is one.
+      double t = 0, t_prev = 0, d_prev = 0, t_over = 0, d_over = 0;
+      bool has_prev = false, has_over = false;
+      ClosingMeasure::Result m = measure.At(q);
       for (int step = 0; step < options.close_max_steps; ++step) {
         if (options.stop && options.stop()) return q;
-        kinematics::ForwardKinematics(hand, q, scratch, kinematics::FkLevel::kPoses);
-        // The step no moved link can close its distance in: min over links of d / speed.
-        double d = std::numeric_limits<double>::infinity();
-        double delta = std::numeric_limits<double>::infinity();
-        double fastest = 0;
-        for (int l = 0; l < hand.num_links(); ++l) {
-          if (!moved[l] || hand.link(l).hull.empty()) continue;
-          const double dl =
-              kinematics::LinkObjectDistance(hand, *scratch, X_OH, object, l, hoo).distance;
-          d = std::min(d, dl);
-          const double speed = SpeedBound(hand, *scratch, dof, l);
-          fastest = std::max(fastest, speed);
-          if (speed > 0) delta = std::min(delta, (dl - 0.5 * tol) / speed);
-        }
-        if (self != nullptr && fastest > 0) {
-          // Pairs farther apart than the checker's cutoff are not reported: no two links may
-          // approach each other by more than that in one step.
-          delta = std::min(delta, self->cutoff_m() / (2 * fastest));
-          self->Distances(*scratch, &pairs);
-          for (const kinematics::LinkDistance& p : pairs) {
-            if (!moved[p.link] && !moved[p.other_link]) continue;
-            d = std::min(d, p.distance);
-            const double speed =
-                (moved[p.link] ? SpeedBound(hand, *scratch, dof, p.link) : 0) +
-                (moved[p.other_link] ? SpeedBound(hand, *scratch, dof, p.other_link) : 0);
-            delta = std::min(delta, (p.distance - 0.5 * tol) / speed);
+        if (!(m.d > tol) || span - t <= 0) break;
+        // The conservative step alone crawls wherever its speed bound (the farthest point's)
+        // exceeds the true approach speed: a finger sweeping past the palm it is hinged on, the
+        // tail of an approach. A step may go up to options.close_overshoot_m of travel beyond it;
+        // one that ends with a link inside the object or another link is rejected and brackets
+        // the touch, and no link can pass through a link or wall thicker than that overshoot.
+        // Within the bound, a secant through two exact measures (the previous step, or the
+        // overshoot) aims at tol / 2.
+        const double exact = measure.exact_below_m();
+        double target, longest;
+        if (has_over) {
+          // Regula falsi between the last accepted step and the overshoot, when both measures
+          // are exact; bisection otherwise.
+          longest = t_over - t;
+          target = m.d < exact && d_over > -exact
+                       ? (m.d - 0.5 * tol) * (t_over - t) / (m.d - d_over)
+                       : 0.5 * (t_over - t);
+        } else {
+          longest = m.safe_step + (m.fastest > 0 ? options.close_overshoot_m / m.fastest : 0);
+          target = longest;
+          if (m.d < exact && has_prev && d_prev < exact && d_prev > m.d) {
+            target = (m.d - 0.5 * tol) * (t - t_prev) / (d_prev - m.d);
           }
         }
-        const double left = dir * (limit - q[dof]);
-        if (!(d > tol) || left <= 0) break;
-        q[dof] += dir * std::min(delta, left);
+        double delta = std::clamp(target, m.safe_step, std::max(m.safe_step, longest));
+        delta = std::min(delta, span - t);
+        q[dof] = q0 + dir * (t + delta);
+        const ClosingMeasure::Result next = measure.At(q);
+        if (next.d >= 0 || delta <= m.safe_step) {
+          has_prev = true, t_prev = t, d_prev = m.d;
+          t += delta;
+          m = next;
+        } else {
+          has_over = true, t_over = t + delta, d_over = next.d;
+          q[dof] = q0 + dir * t;
+        }
       }
+      q[dof] = q0 + dir * t;
     }
   }
   return q;
@@ -300,6 +383,26 @@ quality::RayShootingResult ShootGraspContacts(const PlannedGrasp& grasp,
   if (n < 2) return {};
   for (int i = 0; i < n; ++i) cs[i] = {grasp.contacts[i].p_OC, grasp.contacts[i].nhat_OC};
   return quality::RayShoot(cs.data(), n, options, frame, workspace);
+}
+
+ScoredSample SampleScore(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                         const kinematics::SelfCollisionChecker& self,
+                         const taxonomy::Preform& preform, const taxonomy::PreformVector& theta,
+                         const taxonomy::PreformContacts& contacts, const RealizeOptions& realize,
+                         const AcceptanceOptions& acceptance,
+                         const quality::QualityOptions& quality, const quality::WrenchFrame& frame,
+                         quality::RayShootingWorkspace* workspace, kinematics::HandData* scratch) {
+  ScoredSample s;
+  if (RealizesByClosing(preform)) {
+    s.closed = RealizeByClosing(object, hand, &self, preform, theta, contacts, realize, acceptance,
+                                scratch, &s.ik);
+    s.rs = ShootGraspContacts(*s.closed, quality, frame, workspace);
+  } else {
+    std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs;
+    for (int i = 0; i < contacts.count; ++i) cs[i] = contacts.contacts[i].contact;
+    s.rs = quality::RayShoot(cs.data(), contacts.count, quality, frame, workspace);
+  }
+  return s;
 }
 
 }  // namespace trigrasp::planning

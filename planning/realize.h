@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <optional>
 
 #include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
@@ -45,6 +46,10 @@ struct RealizeOptions {
   /// CloseFingers: a finger stops closing once a link it moves is within this of the object [m]
   /// (below AcceptanceOptions::max_surface_distance_m, so the link then holds a contact).
   double close_tolerance_m = 2e-4;
+  /// CloseFingers: a step may carry a link this much farther than conservative advancement
+  /// allows [m]; a step that ends in penetration is rejected. Thinner than any link plus object
+  /// wall, so nothing passes through between two checks.
+  double close_overshoot_m = 4e-3;
   /// CloseFingers: most conservative-advancement steps per closing joint.
   int close_max_steps = 100;
   /// CloseFingers: asked before every step; true ends the closing where it is (a plan's time
@@ -73,12 +78,14 @@ bool RealizesByClosing(const taxonomy::Preform& preform);
 /// finger, each flex joint base to tip whose dof no earlier joint of the finger drives moves that
 /// dof in its closing direction (the joint's closing sign through the coupling multiplier) until
 /// a link the dof moves comes within options.close_tolerance_m of the object or, with `self`, of
-/// a link of another finger or the palm (the pairs `self` checks), or to its limit. Steps are
-/// conservative advancement: the links' signed distances (kinematics::LinkObjectDistance, and
-/// `self`'s hull distances) over a bound on the speed of their farthest point, so no link passes
-/// through the surface or another link between two checks. A joint closed against the object
-/// stays there while the joints after it keep closing (an under-actuated finger wraps). Links
-/// that already penetrate when a joint starts do not move it.
+/// a link of another finger or the palm (the pairs `self` checks), or to its limit. Steps start
+/// from conservative advancement: the links' signed distances (kinematics::LinkObjectDistance,
+/// and `self`'s BoundedDistances) over a bound on the speed of their farthest point. A step may go
+/// up to options.close_overshoot_m of travel further (a secant aimed at the touch, where the
+/// distances are exact); one that ends in penetration is rejected and brackets the touch (regula
+/// falsi), so no link passes through a link or wall thicker than that. A joint closed against the
+/// object stays there while the joints after it keep closing (an under-actuated finger wraps).
+/// Links that already penetrate when a joint starts do not move it.
 /// @param self optional self-collision checker (e.g. MakeAcceptanceSelfChecker), may be null.
 /// @param[in,out] scratch HandData for `hand`.
 /// @return the closed q (within the limits).
@@ -111,5 +118,25 @@ quality::RayShootingResult ShootGraspContacts(const PlannedGrasp& grasp,
                                               const quality::QualityOptions& options,
                                               const quality::WrenchFrame& frame,
                                               quality::RayShootingWorkspace* workspace);
+
+/// A preform sample scored the way its realisation needs (SampleScore).
+struct ScoredSample {
+  quality::RayShootingResult rs;       ///< Force closure and J of the scored contacts.
+  std::optional<PlannedGrasp> closed;  ///< The grasp realised by closing, for such preforms.
+  kinematics::IkResult ik;             ///< The IK of that realisation.
+};
+
+/// @brief Scores a preform sample: one realised by closing (RealizesByClosing) is realised first
+/// (RealizeByClosing) and scored on what touches (ShootGraspContacts); any other is scored on the
+/// preform's contacts, and its realisation (RealizeGrasp, which keeps them) is left to the caller
+/// for the samples worth it. The step the random planner and the optimiser's hand stage share.
+/// @param[in,out] workspace, scratch per-query buffers.
+ScoredSample SampleScore(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
+                         const kinematics::SelfCollisionChecker& self,
+                         const taxonomy::Preform& preform, const taxonomy::PreformVector& theta,
+                         const taxonomy::PreformContacts& contacts, const RealizeOptions& realize,
+                         const AcceptanceOptions& acceptance,
+                         const quality::QualityOptions& quality, const quality::WrenchFrame& frame,
+                         quality::RayShootingWorkspace* workspace, kinematics::HandData* scratch);
 
 }  // namespace trigrasp::planning

@@ -16,6 +16,7 @@
 #include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
 #include "meshes/object_model.h"
+#include "meshes/primitives.h"
 #include "planning/plan_request.h"
 #include "planning/planner.h"
 #include "planning/realize.h"
@@ -85,9 +86,8 @@ TEST(CloseFingers, EachClosingJointStopsAtItsFirstTouch) {
     // On a 4 cm ball under the palm every joint closes onto it, none reaches its limit.
     ASSERT_GT(q[dof], hand.q_lower()[dof] + 0.1);
     ASSERT_LT(q[dof], hand.q_upper()[dof] - 0.1);
-    // Touching within the tolerance, never deeper than half of it past the surface... by the
-    // conservative step rule it cannot overshoot at all, but the sample measure may drop slightly
-    // below zero where the nearest sample changes between steps.
+    // Touching within the tolerance: a step that ends inside the ball is rejected, but the
+    // sample measure may drop slightly below zero where the nearest sample changes.
     const double d = MovedLinksDistance(object, hand, X_OH, q, dof);
     EXPECT_LE(d, options.close_tolerance_m);
     EXPECT_GE(d, -options.close_tolerance_m);
@@ -98,6 +98,67 @@ TEST(CloseFingers, EachClosingJointStopsAtItsFirstTouch) {
     further[dof] += 0.02;
     EXPECT_GT(MovedLinksDistance(object, hand, X_OH, back, dof), 0.0);
     EXPECT_LT(MovedLinksDistance(object, hand, X_OH, further, dof), -options.close_tolerance_m);
+  }
+}
+
+// A thin wall stops the fingers: a 1 mm plate stands between the thumb and the two fingers
+// (parallel to the palm normal, facing the thumb), so every finger closing towards the others
+// sweeps into it. Steps may go past the conservative bound; one that ends inside the plate is
+// rejected and brackets the touch, so each finger stops on its own side of the plate, touching
+// it, with no link deeper than the tolerance.
+TEST(CloseFingers, FingersStopOnAThinWallInsteadOfPassingThrough) {
+  const kinematics::HandModel& hand = Barrett8();
+  kinematics::HandData data(hand);
+  Eigen::VectorXd open = hand.q_reference();
+  for (const kinematics::Finger& f : hand.fingers()) {
+    for (std::size_t k = 0; k < f.flex_joints.size(); ++k) {
+      const int j = f.flex_joints[k];
+      const int dof = hand.joint_dof()[j];
+      const int dir = hand.joint_multiplier()[j] > 0 ? f.closing_signs[k] : -f.closing_signs[k];
+      open[dof] = dir > 0 ? hand.q_lower()[dof] : hand.q_upper()[dof];
+    }
+  }
+  kinematics::ForwardKinematics(hand, open, &data, kinematics::FkLevel::kPoses);
+  auto pad = [&](kinematics::PadId id) { return data.pads[static_cast<int>(id)]; };
+  const Eigen::Vector3d palm_n = pad(kinematics::PadId::kPalm).nhat_HP;
+  const Eigen::Vector3d thumb = pad(kinematics::PadId::kF3Tip).p_HP;
+  const Eigen::Vector3d others =
+      0.5 * (pad(kinematics::PadId::kF1Tip).p_HP + pad(kinematics::PadId::kF2Tip).p_HP);
+  Eigen::Vector3d n = thumb - others;
+  n -= n.dot(palm_n) * palm_n;
+  n.normalize();
+  // Halfway between the thumb's open links and the knuckles of the other two (which stand out
+  // 12 mm past the pads' midpoint towards the thumb).
+  const Eigen::Vector3d centre = 0.5 * (thumb + others) + 0.024 * n;
+  meshes::Primitive plate{meshes::Box{Eigen::Vector3d(0.4, 0.4, 0.001)},
+                          Eigen::Isometry3d::Identity()};
+  plate.X_OP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).matrix();
+  plate.X_OP.translation() = centre;
+  const meshes::ObjectModel object = meshes::ObjectModel::FromPrimitive(plate, "plate");
+  const Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
+  const RealizeOptions options;
+  const Eigen::VectorXd q = CloseFingers(object, hand, nullptr, X_OH, open, options, &data);
+  kinematics::ForwardKinematics(hand, q, &data, kinematics::FkLevel::kPoses);
+  const kinematics::HandObjectOptions exact;
+  for (int fi = 0; fi < static_cast<int>(hand.fingers().size()); ++fi) {
+    const kinematics::Finger& f = hand.fingers()[fi];
+    SCOPED_TRACE("finger " + f.name);
+    const bool is_thumb = f.tip_pad == static_cast<int>(kinematics::PadId::kF3Tip);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < hand.num_links(); ++l) {
+      if (hand.link(l).finger != fi || hand.link(l).hull.empty()) continue;
+      const double d = kinematics::LinkObjectDistance(hand, data, X_OH, object, l, exact).distance;
+      EXPECT_GE(d, -options.close_tolerance_m);
+      nearest = std::min(nearest, d);
+      // Every point of the link on the side its finger started on.
+      const kinematics::LinkHull& hull = hand.link(l).hull;
+      const double side = is_thumb ? 1.0 : -1.0;
+      for (int v = 0; v < hull.vertices.cols(); ++v) {
+        const Eigen::Vector3d p = data.X_HL[l] * hull.vertices.col(v);
+        EXPECT_GT(side * n.dot(p - centre), 0.0005 - options.close_tolerance_m);
+      }
+    }
+    EXPECT_LE(nearest, options.close_tolerance_m);  // it closed onto the plate
   }
 }
 

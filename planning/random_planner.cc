@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -109,7 +108,6 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   };
 
   taxonomy::PreformContacts contacts;
-  std::array<quality::Contact, taxonomy::kMaxPreformContacts> qc;
   for (long round = 0; round < max_rounds && !done() && budget_left(); ++round) {
     for (std::size_t ti = 0; ti < types.size() && !done() && budget_left(); ++ti) {
       // Step 2: a random variant and a random theta within the bounds.
@@ -140,30 +138,23 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
           any_contacts = true;
           // Step 4: force closure and J by ray shooting, on the preform's contacts (the realised
           // grasp keeps them) or, for a grasp closed on the object, on what touches.
-          const bool closing = RealizesByClosing(preform);
-          std::optional<PlannedGrasp> closed;
-          kinematics::IkResult ik;
-          quality::RayShootingResult rs;
-          if (closing) {
-            closed = RealizeByClosing(object, hand, &self, preform, theta, contacts, realize,
-                                      search_acceptance, &data, &ik);
-            result.stats.solver_iterations += ik.iterations;
-            rs = ShootGraspContacts(*closed, request.quality, frame, &workspace);
-          } else {
-            for (int i = 0; i < contacts.count; ++i) qc[i] = contacts.contacts[i].contact;
-            rs = quality::RayShoot(qc.data(), contacts.count, request.quality, frame, &workspace);
-          }
+          ScoredSample scored =
+              SampleScore(object, hand, self, preform, theta, contacts, realize, search_acceptance,
+                          request.quality, frame, &workspace, &data);
+          result.stats.solver_iterations += scored.ik.iterations;
+          const quality::RayShootingResult& rs = scored.rs;
           budget.Count();
           result.stats.quality_evaluations = budget.evaluations();
           if (!rs.force_closure) {
             score = rs.J_normalized - 2.0;
           } else {
             any_force_closure = true;
-            if (!closing) {
-              closed = RealizeGrasp(hand, preform, theta, contacts, realize, &data, &ik);
+            if (!scored.closed) {
+              kinematics::IkResult ik;
+              scored.closed = RealizeGrasp(hand, preform, theta, contacts, realize, &data, &ik);
               result.stats.solver_iterations += ik.iterations;
             }
-            PlannedGrasp g = std::move(*closed);
+            PlannedGrasp g = std::move(*scored.closed);
             g.quality.force_closure = rs.force_closure;
             g.quality.J = rs.J;
             g.quality.J_normalized = rs.J_normalized;

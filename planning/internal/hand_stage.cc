@@ -1,7 +1,6 @@
 #include "planning/internal/hand_stage.h"
 
 #include <algorithm>
-#include <optional>
 #include <utility>
 
 #include "planning/internal/plan_messages.h"
@@ -34,21 +33,13 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
   }
   // A grasp closed on the object is scored on what touches; any other keeps the preform's
   // contacts, so those are scored before the (costly) realisation.
-  const bool closing = RealizesByClosing(preform);
-  std::optional<PlannedGrasp> realized;
-  kinematics::IkResult ik;
-  quality::RayShootingResult rs;
-  if (closing) {
-    realized = RealizeByClosing(object_, hand_, &self_, preform, theta, contacts_, realize_,
-                                acceptance_, data_, &ik);
+  ScoredSample scored = SampleScore(object_, hand_, self_, preform, theta, contacts_, realize_,
+                                    acceptance_, quality_, frame_, &workspace_, data_);
+  if (scored.closed) {
     ++realizations_;
-    ik_iterations_ += ik.iterations;
-    rs = ShootGraspContacts(*realized, quality_, frame_, &workspace_);
-  } else {
-    const int n = contacts_.count;
-    for (int i = 0; i < n; ++i) cs_[i] = contacts_.contacts[i].contact;
-    rs = quality::RayShoot(cs_.data(), n, quality_, frame_, &workspace_);
+    ik_iterations_ += scored.ik.iterations;
   }
+  const quality::RayShootingResult& rs = scored.rs;
   budget_->Count();
   e.J = rs.J;
   e.J_normalized = rs.J_normalized;
@@ -64,12 +55,13 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
     e.reason = "J not above the best accepted";
     return e;
   }
-  if (!closing) {
-    realized = RealizeGrasp(hand_, preform, theta, contacts_, realize_, data_, &ik);
+  kinematics::IkResult& ik = scored.ik;
+  if (!scored.closed) {
+    scored.closed = RealizeGrasp(hand_, preform, theta, contacts_, realize_, data_, &ik);
     ++realizations_;
     ik_iterations_ += ik.iterations;
   }
-  PlannedGrasp g = std::move(*realized);
+  PlannedGrasp g = std::move(*scored.closed);
   e.ik_residual_m = ik.max_residual_m;
   g.quality.force_closure = true;
   g.quality.J = rs.J;

@@ -71,7 +71,6 @@ class HandStage {
   quality::WrenchFrame frame_;
   quality::RayShootingWorkspace workspace_;
   taxonomy::PreformContacts contacts_;
-  std::array<quality::Contact, taxonomy::kMaxPreformContacts> cs_;
   long realizations_ = 0;
   long ik_iterations_ = 0;
 };

@@ -136,8 +136,13 @@ class OptimizerRun {
   long explore_evaluations_ = 0;
   long consecutive_misses_ = 0;
   long closing_realizations_ = 0;  // explorer samples realised by closing
-  bool closing_only_ = true;       // every type tried is realised by closing
-  bool phase3_ = false;            // exploring past the answer of a plan without a limit
+  // The cap on closing_realizations_ until the no-limit answer.
+  int ClosingCap() const {
+    return closing_only_ ? options_.unlimited_closing_only_realizations
+                         : options_.unlimited_closing_realizations;
+  }
+  bool closing_only_ = true;  // every type tried is realised by closing
+  bool phase3_ = false;       // exploring past the answer of a plan without a limit
   double explore_work_ = 0, climb_work_ = 0, ipopt_work_ = 0;
   bool any_force_closure_ = false;
   bool any_contacts_ = false;
@@ -176,7 +181,7 @@ void OptimizerRun::Execute() {
   for (const taxonomy::GraspType type : request_.GraspTypesToTry()) {
     preforms_.push_back(taxonomy::MakePreforms(request_.virtual_primitive, {type}, layout));
     for (const taxonomy::Preform& p : preforms_.back()) {
-      closing_only_ = closing_only_ && RealizesByClosing(p);
+      closing_only_ = closing_only_ && RealizesByClosing(hand_, p);
     }
   }
   sampler_.emplace(&preforms_, options_.trials_per_chain, options_.perturbation, request_.seed);
@@ -216,7 +221,7 @@ void OptimizerRun::Execute() {
 
 bool OptimizerRun::ExploreDone() {
   if (explore_evaluations_ >= options_.unlimited_max_evaluations) return true;
-  if (closing_only_ && closing_realizations_ >= options_.unlimited_closing_realizations) {
+  if (closing_only_ && closing_realizations_ >= ClosingCap()) {
     return true;
   }
   if (consecutive_misses_ >= kMaxConsecutiveMisses) return true;
@@ -234,9 +239,9 @@ double OptimizerRun::Bound() const {
 void OptimizerRun::ExploreOne() {
   const auto t0 = internal::QueryBudget::Clock::now();
   const internal::Sample s = sampler_->Next();
-  const bool closing = RealizesByClosing(*s.preform);
+  const bool closing = RealizesByClosing(hand_, *s.preform);
   if (closing && !phase3_) {
-    if (closing_realizations_ >= options_.unlimited_closing_realizations) {
+    if (closing_realizations_ >= ClosingCap()) {
       sampler_->Report(-4.0);
       sampler_->EndChain();
       return;
@@ -336,7 +341,7 @@ void OptimizerRun::Polish(int index, long max_evaluations) {
   pool_[index].polished = true;
   // A grasp closed on the object has no pad-on-contact rows for the NLP to hold: the closing
   // realisation decides its joints.
-  if (RealizesByClosing(*pool_[index].preform)) return;
+  if (RealizesByClosing(hand_, *pool_[index].preform)) return;
   if (!polisher_) {
     internal::PolishSettings ps;
     ps.margin.formulation = options_.ipopt_formulation;
@@ -393,7 +398,7 @@ void OptimizerRun::Polish(int index, long max_evaluations) {
 
 void OptimizerRun::OfferRejected(const taxonomy::Preform* preform,
                                  const taxonomy::PreformVector& theta, const HandEvaluation& e) {
-  if (!options_.stages.ipopt || !e.grasp || RealizesByClosing(*preform)) return;
+  if (!options_.stages.ipopt || !e.grasp || RealizesByClosing(hand_, *preform)) return;
   // One start per preform variant (the closest), so the starts differ.
   const auto open = rejected_.begin() + static_cast<std::ptrdiff_t>(rescued_);
   const auto same = std::find_if(open, rejected_.end(),
@@ -608,6 +613,9 @@ bool OptimizerOptions::IsValid(std::string* error) const {
   if (unlimited_improvements < 0) return fail("unlimited_improvements: must be >= 0");
   if (unlimited_closing_realizations < 0) {
     return fail("unlimited_closing_realizations: must be >= 0");
+  }
+  if (unlimited_closing_only_realizations < 0) {
+    return fail("unlimited_closing_only_realizations: must be >= 0");
   }
   if (rescue_starts < 0) return fail("rescue_starts: must be >= 0");
   if (rescue_max_evaluations < 0) return fail("rescue_max_evaluations: must be >= 0");

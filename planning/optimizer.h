@@ -67,10 +67,12 @@ struct OptimizerOptions {
   int unlimited_max_evaluations = 800;
   /// Until the answer of a plan without a limit (with a limit, the search then goes on without
   /// it): at most this many realisations of preforms realised by closing (RealizesByClosing; each
-  /// costs about as much as a hundred other samples, since the fingers close in many
-  /// distance-checked steps). Their grasps are neither climbed nor polished: the closing, not θ,
-  /// decides where they touch.
+  /// costs as much as tens of other samples, since the fingers close in distance-checked steps)
+  /// while other grasp types are tried, and unlimited_closing_only_realizations when every type
+  /// closes (a hand whose fingers only wrap, FingersOnlyWrap). Their grasps are neither climbed
+  /// nor polished: the closing, not θ, decides where they touch.
   int unlimited_closing_realizations = 4;
+  int unlimited_closing_only_realizations = 32;
   /// Without a limit: how many of the best accepted grasps the improvers start from.
   int unlimited_improvements = 1;
   /// While nothing is accepted (after unlimited_evaluations): the Ipopt stage starts from the

@@ -209,11 +209,21 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const taxonomy::Pre
   return g;
 }
 
-bool RealizesByClosing(const taxonomy::Preform& preform) {
+bool FingersOnlyWrap(const kinematics::HandModel& hand) {
+  std::vector<char> drives(hand.num_dofs(), 0);
+  for (std::size_t j = 0; j < hand.joint_dof().size(); ++j) {
+    if (hand.joint_multiplier()[j] != 0) drives[hand.joint_dof()[j]] = 1;
+  }
+  const int dofs = static_cast<int>(std::count(drives.begin(), drives.end(), 1));
+  // Three pad positions are nine equations; the wrist brings six unknowns.
+  return dofs + 6 <= 3 * 3;
+}
+
+bool RealizesByClosing(const kinematics::HandModel& hand, const taxonomy::Preform& preform) {
   for (int i = 0; i < preform.num_contacts(); ++i) {
     if (preform.pad(i) == kinematics::PadId::kPalm) return true;
   }
-  return false;
+  return FingersOnlyWrap(hand);
 }
 
 Eigen::VectorXd CloseFingers(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
@@ -304,21 +314,23 @@ PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematic
     }
     targets.push_back(t);
   }
-  if (palm < 0) throw std::invalid_argument("RealizeByClosing: the preform has no palm contact");
   *ik = kinematics::SolveIk(hand, targets, seed.X_OH, seed.q, options.ik, scratch);
 
-  // The palm pad exactly on its contact, facing it; the turn about the normal stays IK's.
+  // The palm pad exactly on its contact, facing it; the turn about the normal stays IK's. Without
+  // a palm contact the wrist stays where IK put it.
   Eigen::VectorXd q = ik->q;
+  Eigen::Isometry3d X_OH = ik->X_OH;
   kinematics::ForwardKinematics(hand, q, scratch, kinematics::FkLevel::kPoses);
   const kinematics::PadKinematics& pad = scratch->pads[static_cast<int>(kinematics::PadId::kPalm)];
-  const quality::Contact& c = contacts.contacts[palm].contact;
-  const Eigen::Matrix3d R =
-      Eigen::Quaterniond::FromTwoVectors(ik->X_OH.linear() * pad.nhat_HP, c.nhat_OC)
-          .toRotationMatrix() *
-      ik->X_OH.linear();
-  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
-  X_OH.linear() = R;
-  X_OH.translation() = c.p_OC - R * pad.p_HP;
+  // The palm's normal in O (towards the object): the back-off below moves against it.
+  Eigen::Vector3d n_O = X_OH.linear() * pad.nhat_HP;
+  if (palm >= 0) {
+    const quality::Contact& c = contacts.contacts[palm].contact;
+    X_OH.linear() =
+        Eigen::Quaterniond::FromTwoVectors(n_O, c.nhat_OC).toRotationMatrix() * ik->X_OH.linear();
+    X_OH.translation() = c.p_OC - X_OH.linear() * pad.p_HP;
+    n_O = c.nhat_OC;
+  }
 
   // Open every flex dof, then close the fingers until they touch.
   for (const kinematics::Finger& finger : hand.fingers()) {
@@ -332,8 +344,9 @@ PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematic
   }
   // The links the closing does not move (the palm, knuckles on a spread joint) can dip into the
   // object around the contact: a flat palm on an interpolated normal, a knuckle standing above
-  // the palm on a flat face. Back the hand off along the normal until they are clear; the palm
-  // keeps its planned contact, so acceptance measures how far it then is from it.
+  // the palm on a flat face. Back the hand off along the palm normal until they are clear; a palm
+  // contact stays planned, so acceptance measures how far the palm then is from it. Without a
+  // palm contact every link must come clear: the fingers then close from outside the object.
   std::vector<char> closing(hand.num_links(), 0), moved;
   for (const kinematics::Finger& finger : hand.fingers()) {
     for (const int j : finger.flex_joints) {
@@ -347,12 +360,13 @@ PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematic
   for (int round = 0; round < 4; ++round) {
     double d = std::numeric_limits<double>::infinity();
     for (int l = 0; l < hand.num_links(); ++l) {
-      if (closing[l] || hand.link(l).hull.empty()) continue;
+      // Without a palm contact to keep, the opened fingers must clear the object too.
+      if ((palm >= 0 && closing[l]) || hand.link(l).hull.empty()) continue;
       d = std::min(d,
                    kinematics::LinkObjectDistance(hand, *scratch, X_OH, object, l, hoo).distance);
     }
     if (!(d < -0.5 * options.close_tolerance_m)) break;
-    X_OH.translation() -= c.nhat_OC * (0.5 * options.close_tolerance_m - d);
+    X_OH.translation() -= n_O * (0.5 * options.close_tolerance_m - d);
   }
   q = CloseFingers(object, hand, self, X_OH, q, options, scratch);
 
@@ -361,13 +375,15 @@ PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematic
   g.preform = preform.Describe(theta);
   g.X_OH = X_OH;
   g.q = q;
-  GraspContact pc;
-  pc.pad = kinematics::PadId::kPalm;
-  pc.finger = std::string(hand.PadFingerName(pc.pad));
-  pc.link = hand.pad(pc.pad).link_name;
-  pc.p_OC = c.p_OC;
-  pc.nhat_OC = c.nhat_OC;
-  g.contacts.push_back(std::move(pc));
+  if (palm >= 0) {
+    GraspContact pc;
+    pc.pad = kinematics::PadId::kPalm;
+    pc.finger = std::string(hand.PadFingerName(pc.pad));
+    pc.link = hand.pad(pc.pad).link_name;
+    pc.p_OC = contacts.contacts[palm].contact.p_OC;
+    pc.nhat_OC = contacts.contacts[palm].contact.nhat_OC;
+    g.contacts.push_back(std::move(pc));
+  }
   AddTouchingContacts(object, hand, acceptance, &g, scratch);
   g.max_reach_error_m = 0;
   return g;
@@ -393,7 +409,7 @@ ScoredSample SampleScore(const meshes::ObjectModel& object, const kinematics::Ha
                          const quality::QualityOptions& quality, const quality::WrenchFrame& frame,
                          quality::RayShootingWorkspace* workspace, kinematics::HandData* scratch) {
   ScoredSample s;
-  if (RealizesByClosing(preform)) {
+  if (RealizesByClosing(hand, preform)) {
     s.closed = RealizeByClosing(object, hand, &self, preform, theta, contacts, realize, acceptance,
                                 scratch, &s.ik);
     s.rs = ShootGraspContacts(*s.closed, quality, frame, workspace);

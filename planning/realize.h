@@ -68,11 +68,18 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const taxonomy::Pre
                           const taxonomy::PreformContacts& contacts, const RealizeOptions& options,
                           kinematics::HandData* scratch, kinematics::IkResult* ik);
 
+/// @brief Whether `hand` can only wrap: its joints and wrist have no more freedom than three
+/// pad positions take (independent dofs that move a joint + 6 <= 9), so three pads meet three
+/// chosen points at isolated poses at best, with nothing left to keep the other links out of the
+/// object (the KG-3: one joint per finger, no spread). Its fingers close until they touch instead.
+bool FingersOnlyWrap(const kinematics::HandModel& hand);
+
 /// @brief Whether `preform` is realised by closing (RealizeByClosing) rather than by placing
-/// every pad on its contact: its contacts include the palm's. A palm held on the object leaves the
-/// fingers no freedom to put their tips on chosen points (a finger's links meet the object first),
-/// so they wrap instead, the way a power grasp closes.
-bool RealizesByClosing(const taxonomy::Preform& preform);
+/// every pad on its contact: its contacts include the palm's, or the hand can only wrap
+/// (FingersOnlyWrap). A palm held on the object leaves the fingers no freedom to put their tips on
+/// chosen points (a finger's links meet the object first), so they wrap instead, the way a power
+/// grasp closes.
+bool RealizesByClosing(const kinematics::HandModel& hand, const taxonomy::Preform& preform);
 
 /// @brief Closes the fingers on the object with the wrist fixed at X_OH, starting from q: for each
 /// finger, each flex joint base to tip whose dof no earlier joint of the finger drives moves that
@@ -94,14 +101,15 @@ Eigen::VectorXd CloseFingers(const meshes::ObjectModel& object, const kinematics
                              const Eigen::Isometry3d& X_OH, Eigen::VectorXd q,
                              const RealizeOptions& options, kinematics::HandData* scratch);
 
-/// @brief The realisation of a preform with a palm contact (RealizesByClosing): IK from
-/// MakeIkSeed towards every contact (which sets the wrist's turn about the palm normal and the
-/// spread), then the palm pad placed exactly on its contact with its normal along the contact
-/// normal (backed off along it while a link the closing does not move — the palm, a knuckle —
-/// dips into the object; acceptance then measures the palm pad's distance from its contact),
-/// every flex dof opened to its limit, and CloseFingers (with `self`, may be null). The grasp's
-/// contacts are the palm's (planned) and those of every link that touches (AddTouchingContacts with
-/// `acceptance`), so its quality must be evaluated on them, not on the preform's fingertip points.
+/// @brief The realisation of a preform by closing (RealizesByClosing): IK from MakeIkSeed towards
+/// every contact (which sets the wrist's turn about the palm normal and the spread); a palm contact
+/// then gets the palm pad exactly on it with its normal along the contact normal. The hand is
+/// backed off along the palm normal while a link the closing does not move (the palm, a knuckle)
+/// dips into the object (acceptance then measures the palm pad's distance from its contact),
+/// every flex dof opened to its limit, and CloseFingers run (with `self`, may be null). The
+/// grasp's contacts are the palm's (planned, when the preform has one) and those of every link that
+/// touches (AddTouchingContacts with `acceptance`), so its quality must be evaluated on them, not
+/// on the preform's fingertip points.
 /// @param[out] ik the IK result of the first step.
 PlannedGrasp RealizeByClosing(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                               const kinematics::SelfCollisionChecker* self,

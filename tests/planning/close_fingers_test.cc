@@ -1,7 +1,7 @@
 // Realisation by closing: CloseFingers stops each closing joint at the first touch (backing it off
-// clears the object, closing it further digs in), and the palm-supported pinch, realised that way,
-// is accepted on small round objects by both planners with the palm and at least two fingers
-// touching.
+// clears the object, closing it further digs in) and on a thin wall; the palm-supported pinch, and
+// every grasp of a hand whose fingers only wrap, realised that way, are accepted by both planners
+// with at least two fingers touching.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,7 @@
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/hand_collision.h"
 #include "kinematics/hand_data.h"
+#include "kinematics/hand_model.h"
 #include "meshes/object_model.h"
 #include "meshes/primitives.h"
 #include "planning/plan_request.h"
@@ -194,6 +195,48 @@ TEST(CloseFingers, PalmSupportedPinchWrapsSmallRoundObjects) {
       EXPECT_GT(g.quality.J, 0.0);
       EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
       EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+    }
+  }
+}
+
+// The KG-3 (three joints, one per finger; each tip coupled with multiplier 0) has no more freedom
+// with its wrist than three pad positions take, so it is realised by closing for every grasp type;
+// the bundled hands with a spread joint or more flex joints are not (bh282 and bh280: four dofs,
+// the distal joints coupled to the proximal ones). The KG-3 then plans a 4 cm ball and a 5 cm
+// cube, where every inverse-kinematics realisation was rejected (a pad off its contact or a link
+// inside the object),
+// with both planners: every contact lies on the surface with its inward normal, at least two
+// fingers touch, and nothing penetrates beyond acceptance.
+TEST(CloseFingers, HandsWhoseFingersOnlyWrapAreRealisedByClosing) {
+  const kinematics::HandModel kg3 = kinematics::LoadHand("kg3");
+  EXPECT_TRUE(FingersOnlyWrap(kg3));
+  for (const char* name : {"barrett8", "bh282", "bh280", "sdh"}) {
+    EXPECT_FALSE(FingersOnlyWrap(kinematics::LoadHand(name))) << name;
+  }
+  for (const char* spec : {"sphere:0.04", "box:0.05,0.05,0.05"}) {
+    const meshes::ObjectModel object = meshes::LoadObject(spec);
+    const PlanRequest request = MakePlanRequest(object, kg3);
+    for (const PlannerKind planner : {PlannerKind::kOptimize, PlannerKind::kRandom}) {
+      SCOPED_TRACE(std::string(spec) + ", " + std::string(PlannerKindName(planner)));
+      PlannerOptions options;
+      options.planner = planner;
+      const PlanResult r = Plan(request, options);
+      ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+      const PlannedGrasp& g = *r.grasp;
+      std::set<std::string> fingers;
+      for (const GraspContact& c : g.contacts) {
+        const meshes::SignedDistanceResult s = object.SignedDistance(c.p_OC);
+        EXPECT_LE(std::abs(s.distance), request.acceptance.max_surface_distance_m) << c.link;
+        EXPECT_GT(c.nhat_OC.dot(-s.gradient.normalized()), 0.99) << c.link;
+        EXPECT_EQ(c.planned, c.pad == kinematics::PadId::kPalm) << c.link;
+        if (c.pad != kinematics::PadId::kPalm) fingers.insert(c.finger);
+      }
+      EXPECT_GE(fingers.size(), 2u);
+      EXPECT_GT(g.quality.J, 0.0);
+      EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
+      EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+      testing::ExpectEveryTouchingLinkHoldsAContact(object, kg3, g,
+                                                    request.acceptance.max_surface_distance_m);
     }
   }
 }

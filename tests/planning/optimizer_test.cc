@@ -350,15 +350,16 @@ TEST(OptimizerTest, IpoptStageRunsEndToEnd) {
   }
 }
 
-// The KG-3 has one joint per finger: on the 4 cm sphere no inverse-kinematics realisation of
-// the explored spherical preforms passes acceptance (the closest digs a link 1.7 mm in with a
-// pad 1.4 mm off its contact). With nothing accepted, the Ipopt stage starts from the closest
-// rejected realisations and moves preform, wrist and joints together; without those starts the
-// plan stays unreachable, so the accepted grasp is theirs.
+// Reach held to 0.1 mm: inverse kinematics stops refining a pad once its link touches within
+// 0.1 mm of the contact, and on the 3 cm cylinder no realisation of the explored spherical
+// preforms passes (the closest leaves a pad 0.115 mm off). With nothing accepted, the Ipopt stage
+// starts from the closest rejected realisations and moves preform, wrist and joints together
+// under rows that hold each pad on its contact; without those starts the plan stays unreachable,
+// so the accepted grasp is theirs.
 TEST(OptimizerTest, IpoptStageRescuesAHandWhoseRealisationsAllMiss) {
-  const kinematics::HandModel kg3 = kinematics::LoadHand("kg3");
-  const meshes::ObjectModel object = meshes::LoadObject("sphere:0.04");
-  const PlanRequest request = MakePlanRequest(object, kg3, {taxonomy::GraspType::kSpherical});
+  const meshes::ObjectModel object = meshes::LoadObject("cylinder:0.03,0.12");
+  PlanRequest request = MakePlanRequest(object, Barrett8(), {taxonomy::GraspType::kSpherical});
+  request.acceptance.max_reach_error_m = 1e-4;
   OptimizerOptions without;
   without.rescue_starts = 0;
   const OptimizerResult before = PlanOptimize(request, without);
@@ -367,7 +368,7 @@ TEST(OptimizerTest, IpoptStageRescuesAHandWhoseRealisationsAllMiss) {
   ASSERT_TRUE(r.is_success()) << r.plan.message << " | " << r.summary.BriefReport();
   EXPECT_EQ(r.summary.origin, GraspOrigin::kIpopt);
   EXPECT_GE(r.summary.ipopt_polishes, 1);
-  ExpectAcceptedIndependently(object, kg3, *r.plan.grasp, request);
+  ExpectAcceptedIndependently(object, Barrett8(), *r.plan.grasp, request);
 }
 
 TEST(OptimizerTest, StagesParseAndName) {

@@ -183,14 +183,15 @@ TEST(PlanMessages, UnreachableNamesTheClosestGraspTypeNotTheLastTried) {
             "1.000 mm)");
 }
 
-// End to end: the KG-3 on a 5 cm cube (no accepted grasp within 300 quality evaluations, seed 1)
-// gets a message naming a grasp type and the measured values of its violations, from both
-// planners.
+// End to end: barrett8 on a 5 cm cube with reach held to 0.01 mm (inverse kinematics stops
+// refining at 0.1 mm, so no realisation within 300 quality evaluations passes, seed 1) gets a
+// message naming a grasp type and the measured values of its violations, from both planners.
 TEST(PlanMessages, UnreachablePlanNamesTheClosestGraspAndItsMeasures) {
-  const kinematics::HandModel hand = kinematics::LoadHand("kg3");
+  const kinematics::HandModel hand = kinematics::LoadHand("barrett8");
   const meshes::ObjectModel object = meshes::LoadObject("box:0.05,0.05,0.05");
   PlanRequest request = MakePlanRequest(object, hand);
   request.budget.max_evaluations = 300;
+  request.acceptance.max_reach_error_m = 1e-5;
   const std::regex closest(
       R"(; the closest was a (pinch|thumb-supported pinch) grasp, where (a pad is|a link )"
       R"(penetrates the object by|a contact is|joint) .*\(limit [0-9.]+ mm\))");

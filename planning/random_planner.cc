@@ -36,6 +36,9 @@ bool RandomPlannerOptions::IsValid(std::string* error) const {
   if (!std::isfinite(j_threshold) || j_threshold < 0) {
     return fail("j_threshold must be finite and >= 0");
   }
+  if (closing_realizations_per_grasp < 0 || closing_only_realizations_per_grasp < 0) {
+    return fail("closing realisations per grasp must be >= 0");
+  }
   std::string sub;
   if (!ik.IsValid(&sub)) return fail("ik." + sub);
   if (!preform.IsValid(&sub)) return fail("preform." + sub);
@@ -96,6 +99,19 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
   GraspCollector set(request.num_grasps, request.diversity);
   auto done = [&]() { return set.full() && set.grasps().back().quality.J >= options.j_threshold; };
   const long max_rounds = static_cast<long>(options.max_rounds) * request.num_grasps;
+  bool closing_only = true;
+  for (const std::vector<taxonomy::Preform>& variants : preforms) {
+    for (const taxonomy::Preform& p : variants) {
+      closing_only = closing_only && RealizesByClosing(hand, p);
+    }
+  }
+  const long closing_cap =
+      budget.has_time_limit()
+          ? std::numeric_limits<long>::max()
+          : static_cast<long>(closing_only ? options.closing_only_realizations_per_grasp
+                                           : options.closing_realizations_per_grasp) *
+                request.num_grasps;
+  long closings = 0;
   double best_accepted_jn = -std::numeric_limits<double>::infinity();
 
   // The same stopping rule and evaluation count as the optimiser (internal::QueryBudget).
@@ -114,6 +130,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
       const std::vector<taxonomy::Preform>& variants = preforms[ti];
       const taxonomy::Preform& preform = variants[std::min<std::size_t>(
           variants.size() - 1, static_cast<std::size_t>(unit(rng) * variants.size()))];
+      if (closings >= closing_cap && RealizesByClosing(hand, preform)) continue;
       const taxonomy::PreformVector lo = preform.lower(), hi = preform.upper();
       taxonomy::PreformVector theta(preform.num_params());
       for (int k = 0; k < theta.size(); ++k) theta[k] = lo[k] + unit(rng) * (hi[k] - lo[k]);
@@ -142,6 +159,7 @@ PlanResult PlanRandom(const PlanRequest& request, const RandomPlannerOptions& op
               SampleScore(object, hand, self, preform, theta, contacts, realize, search_acceptance,
                           request.quality, frame, &workspace, &data);
           result.stats.solver_iterations += scored.ik.iterations;
+          if (scored.closed) ++closings;
           const quality::RayShootingResult& rs = scored.rs;
           budget.Count();
           result.stats.quality_evaluations = budget.evaluations();

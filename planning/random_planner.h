@@ -42,6 +42,12 @@ struct RandomPlannerOptions {
   /// Inverse kinematics per candidate; a start stops when it stalls (IkOptions::stall_decrease):
   /// only the final pose of a candidate matters here, not the path of a local search.
   kinematics::IkOptions ik = StallStoppingIk();
+  /// Without a time limit: at most this many realisations by closing (RealizesByClosing; each
+  /// costs as much as tens of other samples) per grasp asked for (PlanRequest::num_grasps) while
+  /// other grasp types are tried, and closing_only_realizations_per_grasp when every type closes
+  /// (FingersOnlyWrap). A type whose allowance is spent is not sampled again.
+  int closing_realizations_per_grasp = 8;
+  int closing_only_realizations_per_grasp = 32;
   taxonomy::PreformOptions preform;  ///< ray margin, palm clearance.
   /// Checks every field; on failure writes the field name into *error.
   bool IsValid(std::string* error) const;

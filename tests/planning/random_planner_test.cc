@@ -32,12 +32,12 @@ class RandomPlannerTest : public ::testing::Test {
   const kinematics::HandModel* hand_ = &testing::Barrett8();
 };
 
-// Independent re-check of an accepted grasp: each contact's link reaches the contact plane but
-// not past it (its deepest hull vertex along the contact normal within 1 mm of the plane) and
-// passes through the contact (a hull vertex, facet sample or the pad within 1 mm + the sample
-// spacing of it), contacts on
-// the surface within 0.5 mm, no link deeper than 1 mm, joints within limits, and the reported
-// quality equal to a fresh EvaluateGraspQuality with the object's center and torque_scale.
+// Independent re-check of an accepted grasp: each planned contact's link reaches the contact plane
+// but not past it (its deepest hull vertex along the contact normal within 1 mm of the plane),
+// each contact's link passes through the contact (a hull vertex, facet sample or the pad within
+// 1 mm + the sample spacing of it), contacts on the surface within 0.5 mm, no link deeper than
+// 1 mm, joints within limits, and the reported quality equal to a fresh EvaluateGraspQuality with
+// the object's center and torque_scale.
 void ExpectAccepted(const meshes::ObjectModel& object, const kinematics::HandModel& hand,
                     const PlannedGrasp& g, const quality::QualityOptions& qo) {
   kinematics::HandData data(hand);
@@ -55,7 +55,11 @@ void ExpectAccepted(const meshes::ObjectModel& object, const kinematics::HandMod
     for (int i = 0; i < hull.samples.cols(); ++i) {
       nearest = std::min(nearest, (X_OL * hull.samples.col(i) - c.p_OC).norm());
     }
-    EXPECT_LE(std::abs(deepest), 1e-3) << c.finger;
+    // A planned contact's link meets the contact plane; a link that touches elsewhere (an inner
+    // link resting on a curved surface) may reach past that local plane.
+    if (c.planned) {
+      EXPECT_LE(std::abs(deepest), 1e-3) << c.finger;
+    }
     EXPECT_LE(nearest, 1e-3 + kSampleSpacing) << c.finger;
     EXPECT_LE(std::abs(object.SignedDistance(c.p_OC).distance), 5e-4) << c.finger;
     EXPECT_NEAR(c.nhat_OC.norm(), 1.0, 1e-9);

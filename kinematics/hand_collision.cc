@@ -52,7 +52,8 @@ template <typename SignedDistanceFn>
 LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
                               const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
                               const meshes::MeshDistanceField& field,
-                              const HandObjectOptions& options, int i) {
+                              const HandObjectOptions& options, int i,
+                              GroupBounds* cache = nullptr) {
   const LinkHull& hull = model.link(i).hull;
   const Eigen::Isometry3d X_OL = X_OH * data.X_HL[i];
   LinkDistance d;
@@ -77,8 +78,18 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   std::array<double, kMaxGroups> bound;
   std::array<int, kMaxGroups> order;
   const int sorted = std::min(num_groups, kMaxGroups);
+  auto group_bound = [&](int g) {
+    return sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+  };
+  // Cached bounds are lower bounds that may be stale (lower than the group's own bound): a group
+  // they do not prune is bounded afresh before its samples are.
+  const bool cached = cache != nullptr && cache->bound.size() == static_cast<std::size_t>(sorted);
+  if (cache != nullptr && !cached) cache->bound.assign(sorted, 0.0);
+  std::array<char, kMaxGroups> fresh;
   for (int g = 0; g < sorted; ++g) {
-    bound[g] = sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+    fresh[g] = !cached;
+    bound[g] = cached ? cache->bound[g] : group_bound(g);
+    if (cache != nullptr) cache->bound[g] = bound[g];
     order[g] = g;
   }
   std::sort(order.begin(), order.begin() + sorted,
@@ -86,11 +97,15 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   d.distance = std::numeric_limits<double>::infinity();
   for (int k = 0; k < num_groups; ++k) {
     const int g = k < sorted ? order[k] : k;
-    const double lower =
-        k < sorted ? bound[g] : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+    double lower = k < sorted ? bound[g] : group_bound(g);
     if (lower >= d.distance || lower > options.cutoff_m) {
       if (sorted == num_groups) break;  // all sorted: every later group is bounded higher
       continue;
+    }
+    if (k < sorted && !fresh[g]) {
+      lower = bound[g] = cache->bound[g] = group_bound(g);
+      fresh[g] = 1;
+      if (lower >= d.distance || lower > options.cutoff_m) continue;
     }
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
@@ -105,14 +120,21 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     }
   }
   if (!std::isfinite(d.distance)) {
-    // Every group is farther than the cutoff: report the smallest group lower bound.
+    // Every group is farther than the cutoff: report the smallest group lower bound (bounded
+    // afresh, so a stale cached bound does not lower it).
     int best = 0;
     double best_bound = std::numeric_limits<double>::infinity();
-    for (int g = 0; g < num_groups; ++g) {
-      const double b = g < sorted
-                           ? bound[g]
-                           : sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
-      if (b < best_bound) best_bound = b, best = g;
+    for (bool again = true; again;) {
+      best_bound = std::numeric_limits<double>::infinity();
+      for (int g = 0; g < num_groups; ++g) {
+        const double b = g < sorted ? bound[g] : group_bound(g);
+        if (b < best_bound) best_bound = b, best = g;
+      }
+      again = best < sorted && !fresh[best];
+      if (again) {
+        bound[best] = cache->bound[best] = group_bound(best);
+        fresh[best] = 1;
+      }
     }
     const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
     const meshes::SignedDistanceResult r = sd(c);
@@ -156,7 +178,7 @@ void HandObjectDistances(const HandModel& model, const HandData& data,
 
 LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
                                 const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
-                                int link, const HandObjectOptions& options) {
+                                int link, const HandObjectOptions& options, GroupBounds* bounds) {
   CheckData(model, data, "LinkObjectDistance");
   if (link < 0 || link >= model.num_links() || model.link(link).hull.empty()) {
     throw std::invalid_argument("LinkObjectDistance: link " + std::to_string(link) +
@@ -164,7 +186,11 @@ LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
   }
   return LinkDistanceImpl(
       model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
-      object.distance_field(), options, link);
+      object.distance_field(), options, link, bounds);
+}
+
+void GroupBounds::Moved(double moved_m) {
+  for (double& b : bound) b -= moved_m;
 }
 
 void HandObjectDistances(const HandModel& model, const HandData& data,

@@ -60,11 +60,25 @@ struct HandObjectOptions {
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out);
-/// The same measure for one link only (it must have a hull).
+/// Lower bounds of one link's sample-group distances (LinkHull groups), kept between queries of a
+/// link that moves in small steps (conservative advancement). Signed distance is 1-Lipschitz, so
+/// after a motion that carries no point of the link farther than m, every bound less m is still
+/// a lower bound: only the groups that may then come within the cutoff are queried again.
+struct GroupBounds {
+  std::vector<double> bound;  ///< Per group (empty: none taken yet) [m].
+  /// Subtracts `moved_m` (an upper bound on how far any point of the link moved since the last
+  /// query) from every bound.
+  void Moved(double moved_m);
+};
+
+/// The same measure for one link only (it must have a hull). With `bounds` (for that link, may
+/// be null), its group bounds are reused and refreshed: the distance below the cutoff is the same
+/// sample minimum, and above it a (possibly lower) lower bound.
 /// @throws std::invalid_argument for a link without a hull or out of range.
 LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
                                 const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
-                                int link, const HandObjectOptions& options);
+                                int link, const HandObjectOptions& options,
+                                GroupBounds* bounds = nullptr);
 /// Same against a bare MeshDistanceField (object-frame mesh).
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,

@@ -73,12 +73,16 @@ class ClosingMeasure {
     options_.cutoff_m = std::max(10 * tol, 1e-3);
     exact_below_m_ =
         self == nullptr ? options_.cutoff_m : std::min(options_.cutoff_m, self->cutoff_m());
-    speed_.resize(hand.num_links());
+    speed_.assign(hand.num_links(), 0.0);
+    bounds_.resize(hand.num_links());
   }
 
   void SetDof(int dof) {
     dof_ = dof;
     MovedLinks(hand_, dof, &moved_);
+    // The previous dof moved the links since their bounds were taken.
+    for (kinematics::GroupBounds& b : bounds_) b.bound.clear();
+    last_q_ = std::numeric_limits<double>::quiet_NaN();
   }
 
   // Distances below this are exact minima (above it they may be lower bounds) [m].
@@ -88,13 +92,19 @@ class ClosingMeasure {
     kinematics::ForwardKinematics(hand_, q, scratch_, kinematics::FkLevel::kPoses);
     Result r;
     double& fastest = r.fastest;
+    // Group bounds carry over from the last measure of this dof, less the links' travel since.
+    const double travel = std::isnan(last_q_) ? 0 : std::abs(q[dof_] - last_q_);
+    last_q_ = q[dof_];
     for (int l = 0; l < hand_.num_links(); ++l) {
+      const double speed_before = speed_[l];
       speed_[l] = 0;
       if (!moved_[l] || hand_.link(l).hull.empty()) continue;
-      const double dl =
-          kinematics::LinkObjectDistance(hand_, *scratch_, X_OH_, object_, l, options_).distance;
-      r.d = std::min(r.d, dl);
       speed_[l] = SpeedBound(hand_, *scratch_, dof_, l);
+      bounds_[l].Moved(std::max(speed_before, speed_[l]) * travel);
+      const double dl =
+          kinematics::LinkObjectDistance(hand_, *scratch_, X_OH_, object_, l, options_, &bounds_[l])
+              .distance;
+      r.d = std::min(r.d, dl);
       fastest = std::max(fastest, speed_[l]);
       if (speed_[l] > 0) r.safe_step = std::min(r.safe_step, (dl - 0.5 * tol_) / speed_[l]);
     }
@@ -123,6 +133,8 @@ class ClosingMeasure {
   int dof_ = -1;
   std::vector<char> moved_;
   std::vector<double> speed_;
+  std::vector<kinematics::GroupBounds> bounds_;  // per link, for the current dof
+  double last_q_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<kinematics::LinkDistance> pairs_;
 };
 

@@ -373,6 +373,53 @@ TEST(HandCollision, Barrett8SelfDistanceWitnessesLieOnTheHulls) {
   }
 }
 
+// GroupBounds carried along a motion: each barrett8 finger's proximal joint sweeps from open to
+// closed in 0.02 rad steps past the tomato soup can, the cache told after each step how far the
+// link can have moved (0.02 rad x a bound on its farthest hull point's distance from the joint
+// axis: the hull centre's distance from the joint origin plus the hull radius). Below the cutoff
+// the cached query gives exactly the plain query's distance; above it a lower bound of it.
+TEST(HandCollision, CachedGroupBoundsGiveTheSameDistanceBelowTheCutoff) {
+  const HandModel m = LoadHand("barrett8");
+  const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
+                                                     "/meshes/data/ycb/005_tomato_soup_can.obj");
+  HandData d(m);
+  HandObjectOptions options;
+  options.cutoff_m = 0.002;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).matrix();  // fingers point down
+  X.translation() = can.center() + Eigen::Vector3d(0.0, 0.0, 0.12);
+  int exact = 0, bounded = 0;
+  for (const Finger& f : m.fingers()) {
+    const int j = f.flex_joints[0];
+    const int dof = m.joint_dof()[j];
+    int link = -1;
+    for (int l = 0; l < m.num_links(); ++l) {
+      if (m.link(l).joint == j) link = l;
+    }
+    ASSERT_GE(link, 0);
+    GroupBounds cache;
+    Eigen::VectorXd q = m.q_reference();
+    for (double a = m.q_lower()[dof]; a <= m.q_upper()[dof]; a += 0.02) {
+      q[dof] = a;
+      ForwardKinematics(m, q, &d, FkLevel::kPoses);
+      const LinkHull& hull = m.link(link).hull;
+      const double reach = (d.X_HL[link] * hull.center - d.origin_H[j]).norm() + hull.radius;
+      if (a > m.q_lower()[dof]) cache.Moved(0.02 * reach);
+      const double plain = LinkObjectDistance(m, d, X, can, link, options).distance;
+      const double cached = LinkObjectDistance(m, d, X, can, link, options, &cache).distance;
+      if (plain <= options.cutoff_m) {
+        ++exact;
+        EXPECT_EQ(cached, plain) << "angle " << a;
+      } else {
+        ++bounded;
+        EXPECT_LE(cached, plain + 1e-12) << "angle " << a;
+      }
+    }
+  }
+  EXPECT_GT(exact, 0);
+  EXPECT_GT(bounded, 0);
+}
+
 // BoundedDistances, against a checker without cutoff (every pair by FCL): a pair with a link in
 // the mask and within the cutoff reports the same FCL distance as Distances; one beyond it reports
 // its bounding-sphere gap, which exceeds the cutoff and does not exceed the exact distance (the

@@ -163,6 +163,25 @@ TEST(CloseFingers, FingersStopOnAThinWallInsteadOfPassingThrough) {
   }
 }
 
+// Checks shared by grasps realised by closing: every contact on the surface (the acceptance
+// band) with the inward normal, at least two fingers touching (on a thin cylinder a finger may
+// close onto another finger instead, where the closing stops it), J > 0, and no penetration of
+// the object or between links beyond acceptance.
+void ExpectWrapped(const meshes::ObjectModel& object, const PlanRequest& request,
+                   const PlannedGrasp& g) {
+  std::set<std::string> fingers;
+  for (const GraspContact& c : g.contacts) {
+    const meshes::SignedDistanceResult s = object.SignedDistance(c.p_OC);
+    EXPECT_LE(std::abs(s.distance), request.acceptance.max_surface_distance_m) << c.link;
+    EXPECT_GT(c.nhat_OC.dot(-s.gradient.normalized()), 0.99) << c.link;
+    if (c.pad != kinematics::PadId::kPalm) fingers.insert(c.finger);
+  }
+  EXPECT_GE(fingers.size(), 2u);
+  EXPECT_GT(g.quality.J, 0.0);
+  EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
+  EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+}
+
 TEST(CloseFingers, PalmSupportedPinchWrapsSmallRoundObjects) {
   const kinematics::HandModel& hand = Barrett8();
   for (const char* spec :
@@ -181,20 +200,7 @@ TEST(CloseFingers, PalmSupportedPinchWrapsSmallRoundObjects) {
       ASSERT_FALSE(g.contacts.empty());
       EXPECT_EQ(g.contacts[0].pad, kinematics::PadId::kPalm);
       EXPECT_TRUE(g.contacts[0].planned);
-      std::set<std::string> fingers;
-      for (const GraspContact& c : g.contacts) {
-        // Every contact on the surface (the acceptance band), its normal the inward one.
-        const meshes::SignedDistanceResult s = object.SignedDistance(c.p_OC);
-        EXPECT_LE(std::abs(s.distance), request.acceptance.max_surface_distance_m) << c.link;
-        EXPECT_GT(c.nhat_OC.dot(-s.gradient.normalized()), 0.99) << c.link;
-        if (c.pad != kinematics::PadId::kPalm) fingers.insert(c.finger);
-      }
-      // At least two fingers wrap onto the object (on a thin cylinder a finger may close onto
-      // another finger instead, where the closing stops it).
-      EXPECT_GE(fingers.size(), 2u);
-      EXPECT_GT(g.quality.J, 0.0);
-      EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
-      EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+      ExpectWrapped(object, request, g);
     }
   }
 }
@@ -223,18 +229,10 @@ TEST(CloseFingers, HandsWhoseFingersOnlyWrapAreRealisedByClosing) {
       const PlanResult r = Plan(request, options);
       ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
       const PlannedGrasp& g = *r.grasp;
-      std::set<std::string> fingers;
       for (const GraspContact& c : g.contacts) {
-        const meshes::SignedDistanceResult s = object.SignedDistance(c.p_OC);
-        EXPECT_LE(std::abs(s.distance), request.acceptance.max_surface_distance_m) << c.link;
-        EXPECT_GT(c.nhat_OC.dot(-s.gradient.normalized()), 0.99) << c.link;
         EXPECT_EQ(c.planned, c.pad == kinematics::PadId::kPalm) << c.link;
-        if (c.pad != kinematics::PadId::kPalm) fingers.insert(c.finger);
       }
-      EXPECT_GE(fingers.size(), 2u);
-      EXPECT_GT(g.quality.J, 0.0);
-      EXPECT_LE(g.max_penetration_m, request.acceptance.max_penetration_m);
-      EXPECT_LE(g.max_self_penetration_m, request.acceptance.max_penetration_m);
+      ExpectWrapped(object, request, g);
       testing::ExpectEveryTouchingLinkHoldsAContact(object, kg3, g,
                                                     request.acceptance.max_surface_distance_m);
     }

@@ -113,6 +113,10 @@ void RunPlan(const PlanArgs& a, ExitCode* code) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
   };
   const meshes::ObjectModel object = meshes::LoadObject(a.object);
+  // The object's ray caster and distance field are built now and count as loading: the planner's
+  // share of a time limit then holds only work that checks the clock.
+  object.ray_caster();
+  object.distance_field();
   const kinematics::HandModel hand = kinematics::LoadHand(a.hand);
   const double load_ms = ms_since(start);
   planning::PlanRequest request = planning::MakePlanRequest(object, hand, types);

@@ -215,13 +215,15 @@ TEST(PlanLimits, TwoMillionTriangleMeshPlansWithinMemoryAndReportsItsSize) {
 
 // The limit covers the whole query: loading and fitting count against it, so the planner gets
 // what remains, and stats reports the split (time_ms = load_ms + fit_ms + plan_ms). The orange
-// scan takes tens of milliseconds to load and fit, a good part of 300 ms. The planner checks the
-// clock between realisations, which are not interruptible (5-40 ms each on a loaded 2-core
-// machine), so the smaller limit is 300 ms: its 10 % covers one realisation.
+// scan takes 0.2 s to load and fit (the ray caster and distance field included), a good part of
+// 800 ms. The planner checks the clock between steps that are not interruptible (inverse
+// kinematics, an acceptance check, the final quality): they took up to 64 ms with two of these
+// tests at once on the 2-core machine, and up to 104 ms with four. The smaller limit is 800 ms,
+// so its 10 % covers one such step at the load CTest puts on the machine.
 TEST(PlanLimits, TimeLimitCoversLoadingFittingAndPlanningWithinTenPercent) {
   ScratchDir dir("plan_time");
   for (const char* name : {"017_orange", "006_mustard_bottle"}) {
-    for (const int limit_ms : {300, 800}) {
+    for (const int limit_ms : {800, 1600}) {
       SCOPED_TRACE(std::string(name) + " " + std::to_string(limit_ms));
       // No evaluation budget, so the clock is what stops the search.
       const RunResult r = RunTrigrasp(dir, std::string("plan ") + name + " --time-limit-ms " +

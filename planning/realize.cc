@@ -222,11 +222,16 @@ PlannedGrasp RealizeGrasp(const kinematics::HandModel& hand, const taxonomy::Pre
 }
 
 bool FingersOnlyWrap(const kinematics::HandModel& hand) {
-  std::vector<char> drives(hand.num_dofs(), 0);
-  for (std::size_t j = 0; j < hand.joint_dof().size(); ++j) {
-    if (hand.joint_multiplier()[j] != 0) drives[hand.joint_dof()[j]] = 1;
+  // Asked for every sample: count the dofs that drive a joint without allocating.
+  int dofs = 0;
+  for (int dof = 0; dof < hand.num_dofs(); ++dof) {
+    for (std::size_t j = 0; j < hand.joint_dof().size(); ++j) {
+      if (hand.joint_dof()[j] == dof && hand.joint_multiplier()[j] != 0) {
+        ++dofs;
+        break;
+      }
+    }
   }
-  const int dofs = static_cast<int>(std::count(drives.begin(), drives.end(), 1));
   // Three pad positions are nine equations; the wrist brings six unknowns.
   return dofs + 6 <= 3 * 3;
 }

@@ -46,8 +46,17 @@ void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
   d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
 }
 
+/// A lower bound of the signed distance from a query with exact band `band` (see
+/// HandObjectOptions): the value itself inside the band or inside the object (an inside value may
+/// only overstate the depth), else the value over the tolerance factor.
+double LowerBound(double distance, double band, const HandObjectOptions& options) {
+  if (distance <= 0 || distance < band) return distance;
+  return distance / (1.0 + options.relative_tolerance);
+}
+
 /// Min over one link's hull samples of the object's signed distance, and the vertex
-/// penetration above (see header).
+/// penetration above (see header). sd(p, band) is exact where |d| < band (see
+/// HandObjectOptions).
 template <typename SignedDistanceFn>
 LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
                               const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
@@ -60,9 +69,11 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   d.link = i;
   // Bounding-sphere test: sd(centre) - radius is a lower bound of the link's distance.
   const Eigen::Vector3d c_O = X_OL * hull.center;
-  const meshes::SignedDistanceResult rc = sd(c_O);
-  if (rc.distance - hull.radius > options.cutoff_m) {
-    d.distance = rc.distance - hull.radius;
+  const double sphere_band = std::max(0.0, hull.radius + options.cutoff_m);
+  const meshes::SignedDistanceResult rc = sd(c_O, sphere_band);
+  const double rc_lower = LowerBound(rc.distance, sphere_band, options);
+  if (rc_lower - hull.radius > options.cutoff_m) {
+    d.distance = rc_lower - hull.radius;
     d.direction = rc.gradient;
     d.p_link = c_O - hull.radius * rc.gradient;
     d.p_L = X_OL.inverse() * d.p_link;
@@ -78,9 +89,16 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   std::array<double, kMaxGroups> bound;
   std::array<int, kMaxGroups> order;
   const int sorted = std::min(num_groups, kMaxGroups);
+  auto group_band = [&](int g) { return std::max(0.0, hull.group_radius[g] + options.cutoff_m); };
   auto group_bound = [&](int g) {
-    return sd(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g];
+    const double band = group_band(g);
+    return LowerBound(sd(X_OL * hull.group_center.col(g), band).distance, band, options) -
+           hull.group_radius[g];
   };
+  // Wide enough that the lower bound of a sample beyond it is still >= the cutoff, so a link
+  // within the cutoff keeps its exact minimum.
+  const double sample_band = (1.0 + options.relative_tolerance) *
+                             std::max(options.exact_band_m, std::abs(options.cutoff_m));
   // Cached bounds are lower bounds that may be stale (lower than the group's own bound): a group
   // they do not prune is bounded afresh before its samples are.
   const bool cached = cache != nullptr && cache->bound.size() == static_cast<std::size_t>(sorted);
@@ -109,9 +127,10 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     }
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
-      const meshes::SignedDistanceResult r = sd(p_O);
-      if (r.distance < d.distance) {
-        d.distance = r.distance;
+      const meshes::SignedDistanceResult r = sd(p_O, sample_band);
+      const double lower = LowerBound(r.distance, sample_band, options);
+      if (lower < d.distance) {
+        d.distance = lower;
         d.p_link = p_O;
         d.p_L = hull.samples.col(s);
         d.p_other = r.closest_point;
@@ -137,7 +156,7 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
       }
     }
     const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
-    const meshes::SignedDistanceResult r = sd(c);
+    const meshes::SignedDistanceResult r = sd(c, group_band(best));
     d.distance = best_bound;
     d.direction = r.gradient;
     d.p_link = c - hull.group_radius[best] * r.gradient;
@@ -146,7 +165,7 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   }
   // Object vertices inside the hull: possible only when the bounding sphere reaches the
   // surface; depths up to -cutoff_m need not be exact (as for the samples above).
-  if (rc.distance < hull.radius) {
+  if (rc_lower < hull.radius) {
     VertexPenetration(hull, X_OL, field, std::max(0.0, -options.cutoff_m), &d);
   }
   return d;
@@ -172,7 +191,10 @@ void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
   ObjectDistancesImpl(
-      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      model, data, X_OH,
+      [&](const Eigen::Vector3d& p, double band) {
+        return object.SignedDistance(p, band, options.relative_tolerance);
+      },
       object.distance_field(), options, out);
 }
 
@@ -185,7 +207,10 @@ LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
                                 " is not a link with a hull");
   }
   return LinkDistanceImpl(
-      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); },
+      model, data, X_OH,
+      [&](const Eigen::Vector3d& p, double band) {
+        return object.SignedDistance(p, band, options.relative_tolerance);
+      },
       object.distance_field(), options, link, bounds);
 }
 
@@ -197,8 +222,8 @@ void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
   ObjectDistancesImpl(
-      model, data, X_OH, [&](const Eigen::Vector3d& p) { return object.SignedDistance(p); }, object,
-      options, out);
+      model, data, X_OH, [&](const Eigen::Vector3d& p, double) { return object.SignedDistance(p); },
+      object, options, out);
 }
 
 void HandTableDistances(const HandModel& model, const HandData& data, const Eigen::Isometry3d& X_OH,

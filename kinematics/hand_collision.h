@@ -46,7 +46,16 @@ struct HandObjectOptions {
   /// (> cutoff_m) instead of its exact sample minimum. Below cutoff_m results are exact minima
   /// over the samples.
   double cutoff_m = 0.05;
-  bool include_palm = true;  ///< Also check the root link.
+  /// Sample distances whose magnitude is below (1 + relative_tolerance) max(exact_band_m,
+  /// |cutoff_m|) are exact; beyond that band (and for the bounding spheres, beyond their radius
+  /// plus cutoff_m) the object is searched only to relative_tolerance, and the value used is the
+  /// lower bound that gives (an inside value is kept: it can only overstate the depth, by at most
+  /// that fraction). A link within the cutoff therefore still gets its exact minimum unless a
+  /// sample is deeper than the band. An exact far query on a fine mesh visits every patch nearly
+  /// as near as the nearest point, so its cost grows with the mesh resolution; this one does not.
+  double exact_band_m = 0.002;
+  double relative_tolerance = 0.05;  ///< see exact_band_m.
+  bool include_palm = true;          ///< Also check the root link.
 };
 
 /// Signed distance of every link (with a hull) to the object: the minimum over the hull's sample

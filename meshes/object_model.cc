@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -187,6 +188,37 @@ std::optional<RayHit> ObjectModel::CastRay(const Eigen::Vector3d& origin,
 SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ) const {
   if (impl_->analytic) return PrimitiveSignedDistance(*impl_->analytic, p_OQ);
   return Queries(*impl_).field->SignedDistance(p_OQ);
+}
+
+SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ, double exact_below,
+                                                 double relative_tolerance) const {
+  if (impl_->analytic) return PrimitiveSignedDistance(*impl_->analytic, p_OQ);
+  const Impl& m = Queries(*impl_);
+  if (!m.solid) return m.field->SignedDistance(p_OQ);
+  bool exact = false;
+  SignedDistanceResult r = m.field->SignedDistance(p_OQ, exact_below, relative_tolerance, &exact);
+  if (exact) return r;
+  // A closed, outward-oriented surface: a ray from an inside point first meets a triangle it
+  // leaves through (normal along the ray), from an outside point one it enters or none. Three
+  // fixed oblique directions, so that a ray grazing a triangle (its normal nearly across the
+  // ray) is retried.
+  static constexpr double kDirections[3][3] = {
+      {0.48, 0.6, 0.64}, {-0.64, 0.48, -0.6}, {0.6, -0.64, 0.48}};
+  for (const auto& d : kDirections) {
+    const Eigen::Vector3d dir(d[0], d[1], d[2]);
+    const std::optional<RayHit> hit = m.caster->CastRay(p_OQ, dir);
+    double side = -1;  // outside when no triangle is met
+    if (hit) {
+      side = hit->face_normal.dot(dir);
+      if (std::abs(side) < 1e-3) continue;
+    }
+    if ((side > 0) != (r.distance < 0)) {
+      r.distance = -r.distance;
+      r.gradient = -r.gradient;
+    }
+    return r;
+  }
+  return m.field->SignedDistance(p_OQ);
 }
 
 std::string BundledYcbFolder() { return DataDirectory() + "/meshes/data/ycb"; }

@@ -70,6 +70,15 @@ class ObjectModel {
   /// @brief Signed distance (< 0 inside), gradient and closest point; exact for primitives.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ) const;
 
+  /// @brief Signed distance for bounds and pruning: the same as SignedDistance(p_OQ) where
+  /// |d| < exact_below; farther, the exact sign and |d| <= |distance| <= (1 + relative_tolerance)
+  /// |d|, with the gradient and closest point of the surface point found (see
+  /// MeshDistanceField). The sign of such a far point of a closed mesh comes from the first
+  /// triangle a ray from it meets (inside when the ray leaves through it); an open mesh, whose
+  /// sign is the side of the nearest surface, gets the exact query. Exact for primitives.
+  SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ, double exact_below,
+                                      double relative_tolerance) const;
+
   /// The analytic primitive when built from one.
   const std::optional<Primitive>& analytic() const;
 

@@ -123,9 +123,12 @@ double MeshDistanceField::UnsignedDistance(const Eigen::Vector3d& p, double uppe
   return best.slot < 0 ? upper_bound : std::sqrt(best.d2);
 }
 
-SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p) const {
-  const Impl& m = *impl_;
-  const internal::NearestTriangle best = m.nearest.Find(p, std::numeric_limits<double>::infinity());
+namespace {
+
+// The signed distance of p from a surface point found by a search (sign: the pseudo-normal of the
+// feature the point lies on).
+SignedDistanceResult FromNearest(const MeshDistanceField::Impl& m, const Eigen::Vector3d& p,
+                                 const internal::NearestTriangle& best) {
   SignedDistanceResult r;
   const int t = m.nearest.tree().order()[best.slot];
   r.triangle = t;
@@ -168,6 +171,23 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
     r.gradient = len > 0 ? Eigen::Vector3d(pseudo / len) : FaceNormal(mesh, t);
   }
   return r;
+}
+
+}  // namespace
+
+SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p) const {
+  return FromNearest(*impl_, p, impl_->nearest.Find(p, std::numeric_limits<double>::infinity()));
+}
+
+SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p, double exact_below,
+                                                       double relative_tolerance,
+                                                       bool* exact) const {
+  const double band2 = exact_below > 0 ? exact_below * exact_below : 0.0;
+  const internal::NearestTriangle best =
+      impl_->nearest.FindWithin(p, band2, 1.0 + std::max(0.0, relative_tolerance));
+  // Nearer than the band: the true nearest point is nearer still, so the search found it.
+  *exact = best.d2 < band2 || relative_tolerance <= 0;
+  return FromNearest(*impl_, p, best);
 }
 
 namespace {

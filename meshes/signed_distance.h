@@ -38,6 +38,15 @@ class MeshDistanceField {
   /// Signed distance, gradient and closest point of p_OQ.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ) const;
 
+  /// @brief SignedDistance() where |d| < exact_below (the same result, *exact = true). Farther,
+  /// the search stops once no part of the mesh can be nearer than the best point found by the
+  /// factor 1 + relative_tolerance: |d| <= |distance| <= (1 + relative_tolerance) |d|, and the
+  /// closest point is that surface point. The sign is then the pseudo-normal's there, exact only
+  /// at the nearest point (a thin wall's far face may be found first): *exact is false, and
+  /// ObjectModel settles such a sign with a ray. The cost of a far query then stays nearly
+  /// constant as the mesh gets finer; an exact one grows with the resolution.
+  SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ, double exact_below,
+                                      double relative_tolerance, bool* exact) const;
   /// Unsigned distance only, pruned by `upper_bound` (returns upper_bound if nothing is closer).
   double UnsignedDistance(const Eigen::Vector3d& p_OQ,
                           double upper_bound = std::numeric_limits<double>::infinity()) const;

@@ -1,5 +1,7 @@
 #include "meshes/internal/nearest_triangle.h"
 
+#include <limits>
+
 namespace trigrasp::meshes::internal {
 
 NearestTriangleTree::NearestTriangleTree(const TriangleMesh& mesh, int threads)
@@ -14,11 +16,17 @@ NearestTriangleTree::NearestTriangleTree(const TriangleMesh& mesh, int threads)
   }
 }
 
-NearestTriangle NearestTriangleTree::Find(const Eigen::Vector3d& p, double max_d2) const {
+namespace {
+
+// Nearest-first traversal: skip(b, best_d2) says whether a box at squared distance b can be
+// passed over given the best squared distance so far.
+template <typename Skip>
+NearestTriangle Search(const AabbTree& tree, const std::vector<double>& packed,
+                       const Eigen::Vector3d& p, double start_d2, const Skip& skip) {
   NearestTriangle best;
-  best.d2 = max_d2;
-  if (tree_.empty()) return best;
-  const auto& nodes = tree_.nodes();
+  best.d2 = start_d2;
+  if (tree.empty()) return best;
+  const auto& nodes = tree.nodes();
   // Stack of (node, squared distance to its box): each box distance is computed once.
   struct Entry {
     int node;
@@ -29,11 +37,11 @@ NearestTriangle NearestTriangleTree::Find(const Eigen::Vector3d& p, double max_d
   stack[top++] = {0, SquaredDistanceToBox(nodes[0].box, p)};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.d2 >= best.d2) continue;
+    if (skip(e.d2, best.d2)) continue;
     const auto& node = nodes[e.node];
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
-        const double* q = &packed_[9 * static_cast<size_t>(i)];
+        const double* q = &packed[9 * static_cast<size_t>(i)];
         TriangleFeature f;
         const Eigen::Vector3d c = ClosestPointOnTriangle(
             p, Eigen::Map<const Eigen::Vector3d>(q), Eigen::Map<const Eigen::Vector3d>(q + 3),
@@ -52,14 +60,29 @@ NearestTriangle NearestTriangleTree::Find(const Eigen::Vector3d& p, double max_d
     const double dl = SquaredDistanceToBox(nodes[node.left].box, p);
     const double dr = SquaredDistanceToBox(nodes[node.right].box, p);
     if (dl < dr) {
-      if (dr < best.d2) stack[top++] = {node.right, dr};
+      if (!skip(dr, best.d2)) stack[top++] = {node.right, dr};
       stack[top++] = {node.left, dl};
     } else {
-      if (dl < best.d2) stack[top++] = {node.left, dl};
+      if (!skip(dl, best.d2)) stack[top++] = {node.left, dl};
       stack[top++] = {node.right, dr};
     }
   }
   return best;
+}
+
+}  // namespace
+
+NearestTriangle NearestTriangleTree::Find(const Eigen::Vector3d& p, double max_d2) const {
+  return Search(tree_, packed_, p, max_d2, [](double b, double best) { return b >= best; });
+}
+
+NearestTriangle NearestTriangleTree::FindWithin(const Eigen::Vector3d& p, double exact_below_d2,
+                                                double factor) const {
+  // Past the exact band a box is passed over when it cannot beat the best by the factor.
+  const double f2 = factor * factor;
+  return Search(
+      tree_, packed_, p, std::numeric_limits<double>::infinity(),
+      [&](double b, double best) { return b >= best || (b >= exact_below_d2 && b * f2 >= best); });
 }
 
 }  // namespace trigrasp::meshes::internal

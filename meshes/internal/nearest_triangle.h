@@ -29,6 +29,14 @@ class NearestTriangleTree {
   /// d2 = max_d2).
   NearestTriangle Find(const Eigen::Vector3d& p, double max_d2) const;
 
+  /// A point of the mesh whose distance d~ is exact when the mesh comes nearer p than
+  /// sqrt(exact_below_d2), and otherwise within a factor `factor` (>= 1) of the exact d (d <= d~ <=
+  /// factor d). Exact near the surface; far queries prune every subtree that cannot beat the best
+  /// by that factor, so their cost does not grow with the mesh resolution as an exact far query's
+  /// does (the exact one visits every patch whose box lies within d of p). Never slot -1 on a
+  /// non-empty tree.
+  NearestTriangle FindWithin(const Eigen::Vector3d& p, double exact_below_d2, double factor) const;
+
   /// The tree (order() maps tree slots to triangles).
   const AabbTree& tree() const { return tree_; }
 

@@ -206,6 +206,78 @@ TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
   EXPECT_GT(vertices_inside, 0);  // the poses do put scan vertices inside some hull
 }
 
+// Exact minimum over a link's hull samples of the exact signed distance, and minus the depth of
+// every object vertex inside the hull (the definition HandObjectDistances resolves).
+double BruteForceLinkDistance(const HandModel& m, const HandData& d, const Eigen::Isometry3d& X,
+                              const meshes::ObjectModel& object, int link) {
+  const LinkHull& hull = m.link(link).hull;
+  const Eigen::Matrix3Xd p = X * d.X_HL[link] * hull.samples;
+  double brute = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < p.cols(); ++s)
+    brute = std::min(brute, object.SignedDistance(p.col(s)).distance);
+  const Eigen::Isometry3d X_LO = (X * d.X_HL[link]).inverse();
+  for (int v = 0; v < object.mesh().num_vertices(); ++v) {
+    const Eigen::Vector3d p_L = X_LO * object.mesh().vertices.col(v);
+    double depth = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < hull.planes.cols(); ++f)
+      depth = std::min(depth, -(hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f)));
+    if (depth > 0) brute = std::min(brute, -depth);
+  }
+  return brute;
+}
+
+// With small cutoffs (closing, acceptance) the far samples and spheres are searched only to the
+// relative tolerance. A link within the cutoff, and not deeper than the band, still gets the exact
+// brute-force minimum; a deeper one at most overstates its depth by the tolerance; a farther one
+// is reported farther than the cutoff. Random barrett8 poses around a bowl (thin walls) and a can.
+TEST(HandCollision, BandedObjectDistanceIsExactWithinTheCutoff) {
+  const HandModel m = LoadHand("barrett8");
+  HandData d(m);
+  std::mt19937_64 rng(10);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<LinkDistance> out;
+  int exact = 0, deep = 0, far = 0;
+  for (const char* name : {"024_bowl", "005_tomato_soup_can"}) {
+    const meshes::ObjectModel object =
+        meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) + "/meshes/data/ycb/" + name + ".obj");
+    for (const double cutoff : {0.001, 0.0, -0.001}) {
+      HandObjectOptions options;
+      options.cutoff_m = cutoff;
+      const double band =
+          (1 + options.relative_tolerance) * std::max(options.exact_band_m, std::abs(cutoff));
+      for (int t = 0; t < 8; ++t) {
+        Eigen::VectorXd q(8);
+        for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
+        ForwardKinematics(m, q, &d);
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() =
+            Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized())
+                .matrix();
+        X.translation() = object.center() + 0.07 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        HandObjectDistances(m, d, X, object, options, &out);
+        for (const LinkDistance& ld : out) {
+          const double brute = BruteForceLinkDistance(m, d, X, object, ld.link);
+          if (brute > cutoff) {
+            EXPECT_GT(ld.distance, cutoff) << name << " " << m.link(ld.link).name;
+            ++far;
+          } else if (brute > -band) {
+            EXPECT_EQ(ld.distance, brute) << name << " " << m.link(ld.link).name;
+            ++exact;
+          } else {
+            // A different triangle at the same distance may round the other way: 1e-15.
+            EXPECT_LE(ld.distance, brute + 1e-15) << name << " " << m.link(ld.link).name;
+            EXPECT_GE(ld.distance, (1 + options.relative_tolerance) * brute - 1e-15);
+            ++deep;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(exact, 5);  // every regime was seen
+  EXPECT_GT(deep, 5);
+  EXPECT_GT(far, 50);
+}
+
 // A needle (1 x 1 mm, 5 cm long) poked 2 mm deep into the middle of a fingertip hull's largest
 // face, along the face normal. The hull samples are ~6 mm apart, so they can all lie outside the
 // needle; the needle's tip corners are inside at depth exactly 2 mm (their distance to that face,

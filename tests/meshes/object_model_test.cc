@@ -114,6 +114,67 @@ TEST(ObjectModelTest, PrimitiveBackedQueriesAreExact) {
   EXPECT_TRUE(so.bounds().min().isApprox(c - Eigen::Vector3d::Constant(0.035)));
 }
 
+// The banded signed distance against the exact one, at random points around closed scans with
+// thin walls (a bowl, scissors: a far point may first find the wall's other face, whose pseudo-
+// normal gives the wrong side, so the sign must come from the ray) and a round one: within the
+// band it is the exact result; beyond it the sign is exact and |d| <= |distance| <= 1.05 |d|,
+// the closest point a surface point at that distance. The tolerance is the query's own bound.
+TEST(ObjectModelTest, BandedSignedDistanceIsExactNearAndWithinToleranceFar) {
+  constexpr double kBand = 0.003, kTol = 0.05;
+  int inside = 0;
+  for (const char* name : {"024_bowl", "037_scissors", "013_apple"}) {
+    const ObjectModel o = LoadObject(testing::YcbPath(name));
+    ASSERT_TRUE(o.solid()) << name;
+    const Eigen::AlignedBox3d box = o.bounds();
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int near = 0, far = 0, inexact = 0;
+    for (int i = 0; i < 600; ++i) {
+      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(i % 2 ? 0.06 : 0.005);
+      const Eigen::Vector3d p =
+          box.min() - margin +
+          (box.sizes() + 2 * margin).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      const SignedDistanceResult exact = o.SignedDistance(p);
+      const SignedDistanceResult r = o.SignedDistance(p, kBand, kTol);
+      inside += exact.distance < 0;
+      if (std::abs(exact.distance) < kBand) {
+        ++near;
+        EXPECT_EQ(r.distance, exact.distance) << name << " " << p.transpose();
+        EXPECT_EQ(r.closest_point, exact.closest_point);
+        continue;
+      }
+      ++far;
+      EXPECT_EQ(r.distance < 0, exact.distance < 0) << name << " " << p.transpose();
+      EXPECT_GE(std::abs(r.distance), std::abs(exact.distance) - 1e-15);
+      EXPECT_LE(std::abs(r.distance), (1 + kTol) * std::abs(exact.distance) + 1e-15);
+      EXPECT_NEAR((p - r.closest_point).norm(), std::abs(r.distance), 1e-12);
+      EXPECT_LT(std::abs(o.SignedDistance(r.closest_point).distance), 1e-12);
+      inexact += std::abs(r.distance) > std::abs(exact.distance) + 1e-12;
+    }
+    // Both regimes, and far queries that did stop early.
+    EXPECT_GT(near, 20) << name;
+    EXPECT_GT(far, 200) << name;
+    EXPECT_GT(inexact, 20) << name;
+  }
+  EXPECT_GT(inside, 30);  // and both sides
+}
+
+// An open mesh has no inside for a ray to find: its banded query is the exact one.
+TEST(ObjectModelTest, BandedSignedDistanceOfAnOpenMeshIsExact) {
+  Primitive sphere;
+  sphere.shape = Sphere{0.05};
+  TriangleMesh mesh = Tessellate(sphere, 24);
+  mesh.triangles.conservativeResize(3, mesh.num_triangles() - 4);  // a hole at one pole
+  const ObjectModel o = ObjectModel::FromMesh(mesh, "open sphere");
+  ASSERT_FALSE(o.solid());
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-0.12, 0.12);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    EXPECT_EQ(o.SignedDistance(p, 0.001, 0.05).distance, o.SignedDistance(p).distance);
+  }
+}
+
 TEST(ObjectModelConcurrency, FirstQueriesFromSeveralThreadsMatchOwnStructures) {
   // The query structures are built on first use: threads racing to the first query all get the
   // answers of a distance field and a ray caster built separately on the same mesh (both are

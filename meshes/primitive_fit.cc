@@ -111,17 +111,80 @@ std::vector<Bucket> FaceBuckets(const TriangleMesh& hull) {
   return buckets;
 }
 
-void PrepareInput(const TriangleMesh& mesh, const FitOptions& options, FitInput* in) {
-  ValidateMesh(mesh, "FitPrimitive");
-  // Referenced vertices only.
+// The referenced vertices that can be hull vertices: all, less those strictly inside the
+// polytope spanned by the extreme vertices in 26 directions (inside the hull, so not on it).
+std::vector<Eigen::Vector3d> HullCandidates(const TriangleMesh& mesh,
+                                            std::vector<Eigen::Vector3d>* extremes) {
   std::vector<char> used(mesh.num_vertices(), 0);
   for (int t = 0; t < mesh.num_triangles(); ++t)
     for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
-  Eigen::Matrix3Xd pts(3, std::count(used.begin(), used.end(), 1));
-  for (int i = 0, j = 0; i < mesh.num_vertices(); ++i)
-    if (used[i]) pts.col(j++) = mesh.vertices.col(i);
-  in->hull = ComputeConvexHull(pts, "FitPrimitive").mesh;
-  for (int i = 0; i < in->hull.num_vertices(); ++i) in->points.push_back(in->hull.vertices.col(i));
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(std::count(used.begin(), used.end(), 1));
+  for (int i = 0; i < mesh.num_vertices(); ++i)
+    if (used[i]) pts.push_back(mesh.vertices.col(i));
+  std::vector<int> extreme;
+  for (int x = -1; x <= 1; ++x) {
+    for (int y = -1; y <= 1; ++y) {
+      for (int z = -1; z <= 1; ++z) {
+        if (x == 0 && y == 0 && z == 0) continue;
+        const Eigen::Vector3d dir(x, y, z);
+        int best = 0;
+        for (size_t i = 1; i < pts.size(); ++i)
+          if (pts[i].dot(dir) > pts[best].dot(dir)) best = static_cast<int>(i);
+        if (std::find(extreme.begin(), extreme.end(), best) == extreme.end())
+          extreme.push_back(best);
+      }
+    }
+  }
+  std::sort(extreme.begin(), extreme.end());
+  for (int i : extreme) extremes->push_back(pts[i]);
+  if (extreme.size() < 4) return pts;
+  Eigen::Matrix3Xd corners(3, static_cast<Eigen::Index>(extreme.size()));
+  for (size_t i = 0; i < extreme.size(); ++i) corners.col(i) = pts[extreme[i]];
+  Eigen::Matrix4Xd planes;
+  try {
+    planes = ComputeConvexHull(corners, "FitPrimitive").planes;
+  } catch (const std::invalid_argument&) {
+    return pts;  // flat extremes: nothing is strictly inside them
+  }
+  Eigen::AlignedBox3d box;
+  for (const auto& p : pts) box.extend(p);
+  const double margin = 1e-9 * box.diagonal().norm();  // far above the plane round-off
+  std::vector<Eigen::Vector3d> kept;
+  for (const auto& p : pts) {
+    bool inside = true;
+    for (Eigen::Index f = 0; f < planes.cols() && inside; ++f)
+      inside = planes.col(f).head<3>().dot(p) + planes(3, f) < -margin;
+    if (!inside) kept.push_back(p);
+  }
+  return kept;
+}
+
+void PrepareInput(const TriangleMesh& mesh, const FitOptions& options, FitInput* in) {
+  ValidateMesh(mesh, "FitPrimitive");
+  std::vector<Eigen::Vector3d> extremes;
+  std::vector<Eigen::Vector3d> candidates = HullCandidates(mesh, &extremes);
+  // Up to hull_points candidates: the exact hull, whose vertices are the points to enclose.
+  // More: the hull of every k-th candidate and the extremes (inside the true hull, close to it
+  // on a finely sampled surface), and every candidate is enclosed.
+  std::vector<Eigen::Vector3d> hull_input;
+  if (candidates.size() > static_cast<size_t>(options.hull_points)) {
+    const size_t stride = (candidates.size() + options.hull_points - 1) / options.hull_points;
+    for (size_t i = 0; i < candidates.size(); i += stride) hull_input.push_back(candidates[i]);
+    hull_input.insert(hull_input.end(), extremes.begin(), extremes.end());
+  }
+  const std::vector<Eigen::Vector3d>& to_hull = hull_input.empty() ? candidates : hull_input;
+  in->hull =
+      ComputeConvexHull(Eigen::Map<const Eigen::Matrix3Xd>(
+                            to_hull.data()->data(), 3, static_cast<Eigen::Index>(to_hull.size())),
+                        "FitPrimitive")
+          .mesh;
+  if (hull_input.empty()) {
+    for (int i = 0; i < in->hull.num_vertices(); ++i)
+      in->points.push_back(in->hull.vertices.col(i));
+  } else {
+    in->points = std::move(candidates);
+  }
   in->search = &in->points;
   if (in->points.size() > static_cast<size_t>(options.search_points)) {
     const size_t stride = (in->points.size() + options.search_points - 1) / options.search_points;
@@ -537,6 +600,9 @@ void CheckOptions(const FitOptions& options) {
   }
   if (options.search_points < 100) {
     throw std::invalid_argument("FitOptions.search_points must be >= 100");
+  }
+  if (options.hull_points < 100) {
+    throw std::invalid_argument("FitOptions.hull_points must be >= 100");
   }
 }
 

@@ -14,7 +14,8 @@ class ObjectModel;
 
 /// One enclosing primitive of one class, with its score terms.
 ///
-/// Definitions (H = convex hull of the mesh vertices, V_H its volume; P = the candidate):
+/// Definitions (H = convex hull of the mesh vertices, see FitOptions::hull_points for large ones,
+/// V_H its volume; P = the candidate):
 /// - volume_ratio = V_H / V_P in (0, 1]: 1 when P is exactly the hull.
 /// - rms_distance: RMS over area-uniform samples of P's surface of the distance to the surface of
 ///   H (metres): how far a finger starting on the virtual primitive travels to the object.
@@ -53,6 +54,13 @@ struct FitOptions {
   /// so each candidate still encloses the whole mesh. Hulls with at most this many vertices are
   /// searched on all of them.
   int search_points = 20000;
+  /// H is the exact hull when at most this many vertices can be on it (vertices strictly inside
+  /// the polytope of the extreme vertices in 26 directions cannot, and are dropped first). With
+  /// more, H is the hull of every k-th of them and those extremes: it lies inside the true hull
+  /// and, on a finely sampled surface, close to it (volume_ratio and rms_distance move by a
+  /// little), while the candidates are still fitted to every vertex and enclose the mesh. The
+  /// exact hull of a million points on a smooth convex scan costs seconds.
+  int hull_points = 20000;
 };
 
 /// @brief Fits enclosing primitives to the mesh vertices (all of them are inside or on every

@@ -10,6 +10,7 @@
 #include <regex>
 #include <string>
 
+#include "meshes/convex_hull.h"
 #include "meshes/internal/revolution.h"
 #include "meshes/object_model.h"
 #include "tests/meshes/test_util.h"
@@ -220,6 +221,57 @@ TEST(FitPrimitiveTest, EveryCandidateEnclosesTheMesh) {
     EXPECT_LE(c.volume_ratio, 1);
   }
   EXPECT_EQ(PrimitiveName(r.best.shape), PrimitiveName(r.candidates[r.best_index].primitive.shape));
+}
+
+// Vertices strictly inside the polytope of the extreme vertices are dropped before the hull is
+// computed; on non-convex scans (most vertices interior) the hull stays the exact hull of all
+// vertices: the volume each candidate's score uses equals Qhull's on every vertex.
+TEST(FitPrimitiveTest, DroppingInteriorVerticesKeepsTheExactHull) {
+  for (const char* name : {"025_mug", "035_power_drill", "048_hammer"}) {
+    const TriangleMesh mesh = LoadMesh(testing::YcbPath(name));
+    const double exact =
+        ComputeMassProperties(ComputeConvexHull(mesh.vertices, "test").mesh, true).volume;
+    for (const FitCandidate& c : FitPrimitive(mesh).candidates) {
+      EXPECT_NEAR(c.volume_ratio * Volume(c.primitive.shape), exact, 1e-12 * exact) << name;
+    }
+  }
+}
+
+// A hull from a subset of the vertices (FitOptions::hull_points) on a finely tessellated
+// ellipsoid (~4.6 k vertices, all on the hull) against the exact hull. A polytope inscribed in a
+// sphere of radius r with N evenly spread vertices has edges a with (sqrt(3)/4) a^2 =
+// 4 pi r^2 / (2 N) and facet sagittas <= a^2 / (8 r), so it misses at most 3 a^2 / (8 r^2) =
+// 4.4 / N of the volume: 0.5 % for N = 1000; the stride subsample is less even, so 1.5 % is
+// allowed. The hull volume each candidate's score uses (volume_ratio x its volume) lies within
+// that below the exact one, and every candidate still encloses every vertex. (The candidates
+// themselves may differ: the axis searches start from the hull's face normals.)
+TEST(FitPrimitiveTest, SubsetHullOfALargeMeshStaysCloseAndStillEncloses) {
+  Primitive sphere;
+  sphere.shape = Sphere{0.05};
+  TriangleMesh mesh = Tessellate(sphere, 96);
+  for (int i = 0; i < mesh.num_vertices(); ++i) {
+    mesh.vertices.col(i) = mesh.vertices.col(i).cwiseProduct(Eigen::Vector3d(1.0, 0.8, 0.6));
+  }
+  ASSERT_GT(mesh.num_vertices(), 4000);
+  const FitResult exact = FitPrimitive(mesh);
+  const FitCandidate& e = exact.candidates[0];
+  const double exact_hull = e.volume_ratio * Volume(e.primitive.shape);
+  FitOptions options;
+  options.hull_points = 1000;
+  const FitResult subset = FitPrimitive(mesh, options);
+  for (const FitCandidate& c : subset.candidates) {
+    const std::string name = PrimitiveName(c.primitive.shape);
+    ASSERT_LT(c.volume_ratio, 1) << name;  // else the ratio was clamped and hides the volume
+    const double hull = c.volume_ratio * Volume(c.primitive.shape);
+    EXPECT_LE(hull, exact_hull * (1 + 1e-12)) << name;
+    EXPECT_GE(hull, exact_hull * (1 - 0.015)) << name;
+    EXPECT_LT(hull, exact_hull * (1 - 1e-6)) << name;  // it is a subset's hull
+    double worst = -1;
+    for (int i = 0; i < mesh.num_vertices(); ++i) {
+      worst = std::max(worst, PrimitiveSignedDistance(c.primitive, mesh.vertices.col(i)).distance);
+    }
+    EXPECT_LT(worst, 1e-9) << name;  // inside or on (round-off)
+  }
 }
 
 TEST(FitPrimitiveTest, PrimitiveBackedObjectReturnsItself) {

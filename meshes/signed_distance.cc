@@ -105,6 +105,8 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
   }
   std::vector<int> used_vertices;
   std::vector<Eigen::AlignedBox3d> points;
+  used_vertices.reserve(nv);
+  points.reserve(nv);
   for (int v = 0; v < nv; ++v) {
     if (!used[v]) continue;
     used_vertices.push_back(v);

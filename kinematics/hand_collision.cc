@@ -69,7 +69,9 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   d.link = i;
   // Bounding-sphere test: sd(centre) - radius is a lower bound of the link's distance.
   const Eigen::Vector3d c_O = X_OL * hull.center;
-  const double sphere_band = std::max(0.0, hull.radius + options.cutoff_m);
+  // Bounds need no exact band: their lower bound prunes as well as the exact value, up to the
+  // tolerance, and an exact query as far as a link's radius is what made fine meshes slow.
+  constexpr double sphere_band = 0;
   const meshes::SignedDistanceResult rc = sd(c_O, sphere_band);
   const double rc_lower = LowerBound(rc.distance, sphere_band, options);
   if (rc_lower - hull.radius > options.cutoff_m) {
@@ -89,10 +91,8 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   std::array<double, kMaxGroups> bound;
   std::array<int, kMaxGroups> order;
   const int sorted = std::min(num_groups, kMaxGroups);
-  auto group_band = [&](int g) { return std::max(0.0, hull.group_radius[g] + options.cutoff_m); };
   auto group_bound = [&](int g) {
-    const double band = group_band(g);
-    return LowerBound(sd(X_OL * hull.group_center.col(g), band).distance, band, options) -
+    return LowerBound(sd(X_OL * hull.group_center.col(g), 0.0).distance, 0.0, options) -
            hull.group_radius[g];
   };
   // Wide enough that the lower bound of a sample beyond it is still >= the cutoff, so a link
@@ -156,7 +156,7 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
       }
     }
     const Eigen::Vector3d c = X_OL * hull.group_center.col(best);
-    const meshes::SignedDistanceResult r = sd(c, group_band(best));
+    const meshes::SignedDistanceResult r = sd(c, 0.0);
     d.distance = best_bound;
     d.direction = r.gradient;
     d.p_link = c - hull.group_radius[best] * r.gradient;

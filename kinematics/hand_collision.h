@@ -47,8 +47,8 @@ struct HandObjectOptions {
   /// over the samples.
   double cutoff_m = 0.05;
   /// Sample distances whose magnitude is below (1 + relative_tolerance) max(exact_band_m,
-  /// |cutoff_m|) are exact; beyond that band (and for the bounding spheres, beyond their radius
-  /// plus cutoff_m) the object is searched only to relative_tolerance, and the value used is the
+  /// |cutoff_m|) are exact; beyond that band (and for the bounding spheres of links and sample
+  /// groups, always) the object is searched only to relative_tolerance, and the value used is the
   /// lower bound that gives (an inside value is kept: it can only overstate the depth, by at most
   /// that fraction). A link within the cutoff therefore still gets its exact minimum unless a
   /// sample is deeper than the band. An exact far query on a fine mesh visits every patch nearly

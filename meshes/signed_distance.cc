@@ -312,18 +312,19 @@ MeshDistanceField::VertexPenetration MeshDistanceField::DeepestVertexInside(
 void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
                                              const Eigen::Isometry3d& X_SO,
                                              const Eigen::Vector3d& center_O, double radius,
-                                             double below,
-                                             std::vector<std::pair<double, int>>* out) const {
+                                             double below, std::vector<std::pair<double, int>>* out,
+                                             int max_count) const {
   const Impl& m = *impl_;
   if (m.vertex_tree.empty() || !(radius >= 0)) return;
   const double r2 = radius * radius;
   // Boxes are pruned against r2 plus a relative margin far above the round-off of the two
   // squared distances, so every vertex that passes the exact test below is reached.
   const double prune2 = r2 * (1 + 1e-12) + 1e-300;
-  // A box whose depth bound (DepthBound: never below a computed depth, i.e. minus a lower bound
-  // of the computed largest plane value) is at most -below holds no vertex with a value below
-  // `below`.
-  const double floor = -below;
+  // With max_count, the kept pairs sit at the end of *out in (value, vertex) order; once there
+  // are max_count of them, `below` drops to just above the largest (equal values stay reachable:
+  // duplicated vertices tie, and the vertex index decides).
+  const size_t first = out->size();
+  const size_t cap = max_count > 0 ? static_cast<size_t>(max_count) : 0;
   int hint = 0;
   const std::array<int, kCutFaces> cut = CutFaces(planes_S);
   const auto& nodes = m.vertex_tree.nodes();
@@ -333,7 +334,10 @@ void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
   while (top > 0) {
     const internal::AabbTree::Node& node = nodes[stack[--top]];
     if (internal::SquaredDistanceToBox(node.box, center_O) > prune2) continue;
-    if (planes_S.cols() > 0 && DepthBound(node.box, planes_S, X_SO, floor, cut, &hint) <= floor) {
+    // A box whose depth bound (DepthBound: never below a computed depth, i.e. minus a lower
+    // bound of the computed largest plane value) is at most -below holds no vertex with a value
+    // below `below`.
+    if (planes_S.cols() > 0 && DepthBound(node.box, planes_S, X_SO, -below, cut, &hint) <= -below) {
       continue;
     }
     if (node.left >= 0) {
@@ -346,7 +350,22 @@ void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
       const Eigen::Vector3d p = m.mesh->vertices.col(v);
       if ((p - center_O).squaredNorm() > r2) continue;
       const double value = math::MaxPlaneValue(planes_S, X_SO * p);
-      if (value < below) out->emplace_back(value, v);
+      if (!(value < below)) continue;
+      if (cap == 0) {
+        out->emplace_back(value, v);
+        continue;
+      }
+      const std::pair<double, int> entry(value, v);
+      const auto at =
+          std::upper_bound(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(), entry);
+      if (out->size() - first == cap) {
+        if (at == out->end()) continue;
+        out->pop_back();
+      }
+      out->insert(at, entry);
+      if (out->size() - first == cap) {
+        below = std::nextafter(out->back().first, std::numeric_limits<double>::infinity());
+      }
     }
   }
 }

@@ -78,9 +78,12 @@ class MeshDistanceField {
   /// polytope (planes as in DeepestVertexInside). Unsorted, *out not cleared. Subtrees are
   /// skipped by the ball and by a bound of the plane values (kept above round-off), so the cost
   /// grows with the tree depth and the vertices near the polytope, not with the mesh.
+  /// With max_count > 0, only the max_count smallest pairs (by value, then vertex) are appended,
+  /// in that order, and subtrees that cannot beat the largest of them are skipped: the cost then
+  /// stops growing with the number of vertices near the polytope (a finer mesh has more).
   void VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S, const Eigen::Isometry3d& X_SO,
                             const Eigen::Vector3d& center_O, double radius, double below,
-                            std::vector<std::pair<double, int>>* out) const;
+                            std::vector<std::pair<double, int>>* out, int max_count = 0) const;
 
   struct Impl;
 

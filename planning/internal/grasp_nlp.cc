@@ -162,17 +162,22 @@ void GraspNlp::AddNear(bool touch_points) {
     const kinematics::LinkHull& hull = hand_.link(l).hull;
     const Eigen::Isometry3d X_OL = X_OH_ * data_.X_HL[l];
     const Eigen::Vector3d c_O = X_OL * hull.center;
-    if (object_.SignedDistance(c_O).distance - hull.radius > act) continue;
+    // Bounding spheres need only a lower bound, samples exact values below `act` (see
+    // HandObjectOptions: the banded search keeps far queries cheap on fine meshes).
+    constexpr double kTol = kinematics::HandObjectOptions{}.relative_tolerance;
+    auto lower_bound = [&](const Eigen::Vector3d& p) {
+      const double d = object_.SignedDistance(p, 0.0, kTol).distance;
+      return d > 0 ? d / (1 + kTol) : d;
+    };
+    if (lower_bound(c_O) - hull.radius > act) continue;
     // Hull samples nearest the object (groups bounded by the 1-Lipschitz signed distance).
     std::vector<std::pair<double, Eigen::Vector3d>> near;
     const int num_groups = static_cast<int>(hull.group_radius.size());
     for (int g = 0; g < num_groups; ++g) {
-      if (object_.SignedDistance(X_OL * hull.group_center.col(g)).distance - hull.group_radius[g] >
-          act) {
-        continue;
-      }
+      if (lower_bound(X_OL * hull.group_center.col(g)) - hull.group_radius[g] > act) continue;
       for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
-        const double d = object_.SignedDistance(X_OL * hull.samples.col(s)).distance;
+        // Exact below act; beyond it, a value that is beyond it too.
+        const double d = object_.SignedDistance(X_OL * hull.samples.col(s), act, kTol).distance;
         if (d < act) near.emplace_back(d, hull.samples.col(s));
       }
     }
@@ -190,10 +195,13 @@ void GraspNlp::AddNear(bool touch_points) {
     }
     // Object vertices within `act` of the hull (largest facet-plane value below act).
     const Eigen::Isometry3d X_LO = X_OL.inverse();
+    // The deepest ones only: as many as may be kept, plus the link's rows already there.
+    const int have_rows = static_cast<int>(std::count_if(
+        vertices_.begin(), vertices_.end(), [&](const VertexRow& r) { return r.link == l; }));
     std::vector<std::pair<double, int>> inside;
     object_.distance_field().VerticesNearPolytope(hull.planes, X_LO, c_O, hull.radius + act, act,
-                                                  &inside);
-    std::sort(inside.begin(), inside.end());
+                                                  &inside,
+                                                  settings_.max_vertex_rows_per_link + have_rows);
     added = 0;
     for (const auto& [value, v] : inside) {
       if (added >= settings_.max_vertex_rows_per_link) break;

@@ -81,8 +81,9 @@ Eigen::Matrix4Xd FacePlanes(const TriangleMesh& hull) {
 }
 
 // Vertices near a convex polytope: the tree query returns exactly the (value, vertex) pairs of a
-// brute-force scan with the same ball and plane-value tests, for random hulls of random poses,
-// thresholds below, at and above zero (inside, touching, near), and balls that cut the set.
+// brute-force scan with the same ball and plane-value tests (with a count, its first ones), for
+// random hulls of random poses, thresholds below, at and above zero (inside, touching, near), and
+// balls that cut the set.
 TEST(MeshDistanceFieldTest, VerticesNearPolytopeEqualsBruteForce) {
   const TriangleMesh mesh = LoadMesh(testing::YcbPath("025_mug"));
   const MeshDistanceField field(mesh);
@@ -115,6 +116,15 @@ TEST(MeshDistanceFieldTest, VerticesNearPolytopeEqualsBruteForce) {
     std::sort(tree.begin(), tree.end());
     std::sort(brute.begin(), brute.end());
     EXPECT_EQ(tree, brute) << "trial " << trial;
+    // The k smallest only: the first k of the sorted list, appended after what *out held.
+    for (const int k : {1, 3, 50}) {
+      std::vector<std::pair<double, int>> best = {{-1.0, -1}};
+      field.VerticesNearPolytope(planes_S, X_SO, centre_O, radius, below, &best, k);
+      std::vector<std::pair<double, int>> expected = {{-1.0, -1}};
+      expected.insert(expected.end(), brute.begin(),
+                      brute.begin() + std::min<std::ptrdiff_t>(k, brute.size()));
+      EXPECT_EQ(best, expected) << "trial " << trial << " k " << k;
+    }
     found += static_cast<int>(brute.size());
     if (trial % 4 == 3) cut_by_ball += static_cast<int>(brute.size());
   }

@@ -151,6 +151,9 @@ AcceptanceReport CheckAcceptance(const meshes::ObjectModel& object,
   // positive cannot penetrate, so a zero cutoff skips them and the result stays exact; with
   // -max_penetration_m only what can exceed the limit is sampled.
   hoo.cutoff_m = options.exact_penetration ? 0.0 : -options.max_penetration_m;
+  // Samples outside the object cannot penetrate: exact values are needed only as deep as the
+  // limit (deeper ones fail it, and may be overstated by the search tolerance).
+  hoo.exact_band_m = options.max_penetration_m;
   double min_distance = std::numeric_limits<double>::infinity();
   if (!stop_self) {
     kinematics::HandObjectDistances(hand, *scratch, grasp.X_OH, object, hoo, &distances);

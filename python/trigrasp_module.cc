@@ -213,6 +213,10 @@ std::shared_ptr<const Plan> RunPlan(const py::object& object_arg, const py::obje
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
   };
   meshes::ObjectModel object = ObjectFrom(object_arg);
+  // Built now, as `trigrasp plan` does, so that they count as loading and the planner's share of
+  // a time limit holds only work that checks the clock.
+  object.ray_caster();
+  object.distance_field();
   std::string hand_name;
   std::optional<kinematics::HandModel> hand;
   if (py::isinstance<kinematics::HandModel>(hand_arg)) {

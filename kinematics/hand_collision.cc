@@ -26,6 +26,13 @@ void CheckData(const HandModel& model, const HandData& data, const char* where) 
   }
 }
 
+void CheckOptions(const HandObjectOptions& options, const char* where) {
+  if (!(options.exact_band_m >= 0) || !(options.relative_tolerance >= 0)) {
+    throw std::invalid_argument(std::string(where) +
+                                ": exact_band_m and relative_tolerance must be >= 0");
+  }
+}
+
 /// The object's mesh vertices inside the hull (see MeshDistanceField::DeepestVertexInside): the
 /// hull samples alone miss a thin feature, e.g. a bowl's rim, that enters between them.
 void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
@@ -178,6 +185,7 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
                          const meshes::MeshDistanceField& field, const HandObjectOptions& options,
                          std::vector<LinkDistance>* out) {
   CheckData(model, data, "HandObjectDistances");
+  CheckOptions(options, "HandObjectDistances");
   out->clear();
   for (int i = 0; i < model.num_links(); ++i) {
     if (model.link(i).hull.empty() || (i == 0 && !options.include_palm)) continue;
@@ -202,6 +210,7 @@ LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
                                 const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
                                 int link, const HandObjectOptions& options, GroupBounds* bounds) {
   CheckData(model, data, "LinkObjectDistance");
+  CheckOptions(options, "LinkObjectDistance");
   if (link < 0 || link >= model.num_links() || model.link(link).hull.empty()) {
     throw std::invalid_argument("LinkObjectDistance: link " + std::to_string(link) +
                                 " is not a link with a hull");

@@ -161,55 +161,27 @@ TEST(HandCollision, ObjectDistanceGradientMatchesFiniteDifferences) {
   }
 }
 
-// The grouped, pruned sample search returns exactly the brute-force minimum over all samples
-// (pruning uses the 1-Lipschitz bound of the signed distance) and over minus the depth of every
-// scan vertex inside the hull (tree-pruned in the library, all vertices and planes here), on a
-// YCB scan for random hand poses near it.
-TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
-  const HandModel m = LoadHand("barrett8");
-  const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
-                                                     "/meshes/data/ycb/005_tomato_soup_can.obj");
-  HandData d(m);
-  std::mt19937_64 rng(9);
+// A barrett8 configuration (joints uniform in the upper half of their range, FK into *d) and a
+// random hand pose whose origin lies within `spread` of `centre` (per axis).
+Eigen::Isometry3d RandomHandPose(const HandModel& m, const Eigen::Vector3d& centre, double spread,
+                                 std::mt19937_64& rng, HandData* d) {
   std::uniform_real_distribution<double> u(-1, 1);
-  HandObjectOptions options;
-  options.cutoff_m = 1.0;
-  std::vector<LinkDistance> out;
-  int vertices_inside = 0;
-  for (int t = 0; t < 4; ++t) {
-    Eigen::VectorXd q(8);
-    for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
-    ForwardKinematics(m, q, &d);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() =
-        Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()).matrix();
-    X.translation() = can.center() + 0.08 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    HandObjectDistances(m, d, X, can, options, &out);
-    for (const LinkDistance& ld : out) {
-      const Eigen::Matrix3Xd p = X * d.X_HL[ld.link] * m.link(ld.link).hull.samples;
-      double brute = std::numeric_limits<double>::infinity();
-      for (int s = 0; s < p.cols(); ++s)
-        brute = std::min(brute, can.SignedDistance(p.col(s)).distance);
-      const LinkHull& hull = m.link(ld.link).hull;
-      const Eigen::Isometry3d X_LO = (X * d.X_HL[ld.link]).inverse();
-      for (int v = 0; v < can.mesh().num_vertices(); ++v) {
-        const Eigen::Vector3d p_L = X_LO * can.mesh().vertices.col(v);
-        double depth = std::numeric_limits<double>::infinity();
-        for (int f = 0; f < hull.planes.cols(); ++f) {
-          depth = std::min(depth, -(hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f)));
-        }
-        if (depth > 0) brute = std::min(brute, -depth), ++vertices_inside;
-      }
-      EXPECT_NEAR(ld.distance, brute, 1e-15) << m.link(ld.link).name;
-    }
-  }
-  EXPECT_GT(vertices_inside, 0);  // the poses do put scan vertices inside some hull
+  Eigen::VectorXd q(8);
+  for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
+  ForwardKinematics(m, q, d);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() =
+      Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()).matrix();
+  X.translation() = centre + spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return X;
 }
 
 // Exact minimum over a link's hull samples of the exact signed distance, and minus the depth of
 // every object vertex inside the hull (the definition HandObjectDistances resolves).
+// (*vertices_inside, if given, counts the object vertices inside the hull.)
 double BruteForceLinkDistance(const HandModel& m, const HandData& d, const Eigen::Isometry3d& X,
-                              const meshes::ObjectModel& object, int link) {
+                              const meshes::ObjectModel& object, int link,
+                              int* vertices_inside = nullptr) {
   const LinkHull& hull = m.link(link).hull;
   const Eigen::Matrix3Xd p = X * d.X_HL[link] * hull.samples;
   double brute = std::numeric_limits<double>::infinity();
@@ -221,9 +193,37 @@ double BruteForceLinkDistance(const HandModel& m, const HandData& d, const Eigen
     double depth = std::numeric_limits<double>::infinity();
     for (int f = 0; f < hull.planes.cols(); ++f)
       depth = std::min(depth, -(hull.planes.col(f).head<3>().dot(p_L) + hull.planes(3, f)));
-    if (depth > 0) brute = std::min(brute, -depth);
+    if (depth > 0) {
+      brute = std::min(brute, -depth);
+      if (vertices_inside != nullptr) ++*vertices_inside;
+    }
   }
   return brute;
+}
+
+// The grouped, pruned sample search returns exactly the brute-force minimum over all samples
+// (pruning uses the 1-Lipschitz bound of the signed distance) and over minus the depth of every
+// scan vertex inside the hull (tree-pruned in the library, all vertices and planes here), on a
+// YCB scan for random hand poses near it.
+TEST(HandCollision, PrunedObjectDistanceEqualsBruteForce) {
+  const HandModel m = LoadHand("barrett8");
+  const meshes::ObjectModel can = meshes::LoadObject(std::string(TRIGRASP_SOURCE_DIR) +
+                                                     "/meshes/data/ycb/005_tomato_soup_can.obj");
+  HandData d(m);
+  std::mt19937_64 rng(9);
+  HandObjectOptions options;
+  options.cutoff_m = 1.0;
+  std::vector<LinkDistance> out;
+  int vertices_inside = 0;
+  for (int t = 0; t < 4; ++t) {
+    const Eigen::Isometry3d X = RandomHandPose(m, can.center(), 0.08, rng, &d);
+    HandObjectDistances(m, d, X, can, options, &out);
+    for (const LinkDistance& ld : out) {
+      const double brute = BruteForceLinkDistance(m, d, X, can, ld.link, &vertices_inside);
+      EXPECT_NEAR(ld.distance, brute, 1e-15) << m.link(ld.link).name;
+    }
+  }
+  EXPECT_GT(vertices_inside, 0);  // the poses do put scan vertices inside some hull
 }
 
 // With small cutoffs (closing, acceptance) the far samples and spheres are searched only to the
@@ -234,7 +234,6 @@ TEST(HandCollision, BandedObjectDistanceIsExactWithinTheCutoff) {
   const HandModel m = LoadHand("barrett8");
   HandData d(m);
   std::mt19937_64 rng(10);
-  std::uniform_real_distribution<double> u(-1, 1);
   std::vector<LinkDistance> out;
   int exact = 0, deep = 0, far = 0;
   for (const char* name : {"024_bowl", "005_tomato_soup_can"}) {
@@ -246,14 +245,7 @@ TEST(HandCollision, BandedObjectDistanceIsExactWithinTheCutoff) {
       const double band =
           (1 + options.relative_tolerance) * std::max(options.exact_band_m, std::abs(cutoff));
       for (int t = 0; t < 8; ++t) {
-        Eigen::VectorXd q(8);
-        for (int i = 0; i < 8; ++i) q[i] = 0.5 * (u(rng) + 1) * m.q_upper()[i];
-        ForwardKinematics(m, q, &d);
-        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-        X.linear() =
-            Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized())
-                .matrix();
-        X.translation() = object.center() + 0.07 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        const Eigen::Isometry3d X = RandomHandPose(m, object.center(), 0.07, rng, &d);
         HandObjectDistances(m, d, X, object, options, &out);
         for (const LinkDistance& ld : out) {
           const double brute = BruteForceLinkDistance(m, d, X, object, ld.link);
@@ -274,6 +266,11 @@ TEST(HandCollision, BandedObjectDistanceIsExactWithinTheCutoff) {
     }
   }
   EXPECT_GT(exact, 5);  // every regime was seen
+  HandObjectOptions bad;
+  bad.relative_tolerance = -1;  // would divide by zero
+  const meshes::ObjectModel can = meshes::LoadObject("cylinder:0.03,0.1");
+  EXPECT_THROW(HandObjectDistances(m, d, Eigen::Isometry3d::Identity(), can, bad, &out),
+               std::invalid_argument);
   EXPECT_GT(deep, 5);
   EXPECT_GT(far, 50);
 }

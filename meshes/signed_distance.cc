@@ -98,25 +98,29 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
     impl->many_normals.resize(3, static_cast<Eigen::Index>(many.size()));
     for (size_t i = 0; i < many.size(); ++i) impl->many_normals.col(i) = many[i];
   }
+  {
+    // The vertex tree first, while little else is held: its inputs are freed before the larger
+    // triangle tree's are allocated (a lower peak on large scans).
+    std::vector<char> used(nv, 0);
+    for (int t = 0; t < nt; ++t) {
+      for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
+    }
+    std::vector<int> used_vertices;
+    std::vector<Eigen::AlignedBox3d> points;
+    used_vertices.reserve(nv);
+    points.reserve(nv);
+    for (int v = 0; v < nv; ++v) {
+      if (!used[v]) continue;
+      used_vertices.push_back(v);
+      points.emplace_back(mesh.vertices.col(v), mesh.vertices.col(v));
+    }
+    impl->vertex_tree = internal::AabbTree(points);
+    impl->tree_vertex.resize(used_vertices.size());
+    for (size_t i = 0; i < used_vertices.size(); ++i) {
+      impl->tree_vertex[i] = used_vertices[impl->vertex_tree.order()[i]];
+    }
+  }
   impl->nearest = internal::NearestTriangleTree(mesh);
-  std::vector<char> used(nv, 0);
-  for (int t = 0; t < nt; ++t) {
-    for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
-  }
-  std::vector<int> used_vertices;
-  std::vector<Eigen::AlignedBox3d> points;
-  used_vertices.reserve(nv);
-  points.reserve(nv);
-  for (int v = 0; v < nv; ++v) {
-    if (!used[v]) continue;
-    used_vertices.push_back(v);
-    points.emplace_back(mesh.vertices.col(v), mesh.vertices.col(v));
-  }
-  impl->vertex_tree = internal::AabbTree(points);
-  impl->tree_vertex.resize(used_vertices.size());
-  for (size_t i = 0; i < used_vertices.size(); ++i) {
-    impl->tree_vertex[i] = used_vertices[impl->vertex_tree.order()[i]];
-  }
   impl_ = std::move(impl);
 }
 

@@ -53,14 +53,6 @@ void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
   d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
 }
 
-/// A lower bound of the signed distance from a query with exact band `band` (see
-/// HandObjectOptions): the value itself inside the band or inside the object (an inside value may
-/// only overstate the depth), else the value over the tolerance factor.
-double LowerBound(double distance, double band, const HandObjectOptions& options) {
-  if (distance <= 0 || distance < band) return distance;
-  return distance / (1.0 + options.relative_tolerance);
-}
-
 /// Min over one link's hull samples of the object's signed distance, and the vertex
 /// penetration above (see header). sd(p, band) is exact where |d| < band (see
 /// HandObjectOptions).
@@ -80,7 +72,8 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   // tolerance, and an exact query as far as a link's radius is what made fine meshes slow.
   constexpr double sphere_band = 0;
   const meshes::SignedDistanceResult rc = sd(c_O, sphere_band);
-  const double rc_lower = LowerBound(rc.distance, sphere_band, options);
+  const double rc_lower =
+      meshes::BandedLowerBound(rc.distance, sphere_band, options.relative_tolerance);
   if (rc_lower - hull.radius > options.cutoff_m) {
     d.distance = rc_lower - hull.radius;
     d.direction = rc.gradient;
@@ -99,7 +92,8 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   std::array<int, kMaxGroups> order;
   const int sorted = std::min(num_groups, kMaxGroups);
   auto group_bound = [&](int g) {
-    return LowerBound(sd(X_OL * hull.group_center.col(g), 0.0).distance, 0.0, options) -
+    return meshes::BandedLowerBound(sd(X_OL * hull.group_center.col(g), 0.0).distance, 0.0,
+                                    options.relative_tolerance) -
            hull.group_radius[g];
   };
   // Wide enough that the lower bound of a sample beyond it is still >= the cutoff, so a link
@@ -135,7 +129,8 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
       const meshes::SignedDistanceResult r = sd(p_O, sample_band);
-      const double lower = LowerBound(r.distance, sample_band, options);
+      const double lower =
+          meshes::BandedLowerBound(r.distance, sample_band, options.relative_tolerance);
       if (lower < d.distance) {
         d.distance = lower;
         d.p_link = p_O;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -122,21 +123,23 @@ std::vector<Eigen::Vector3d> HullCandidates(const TriangleMesh& mesh,
   pts.reserve(std::count(used.begin(), used.end(), 1));
   for (int i = 0; i < mesh.num_vertices(); ++i)
     if (used[i]) pts.push_back(mesh.vertices.col(i));
-  std::vector<int> extreme;
-  for (int x = -1; x <= 1; ++x) {
-    for (int y = -1; y <= 1; ++y) {
-      for (int z = -1; z <= 1; ++z) {
-        if (x == 0 && y == 0 && z == 0) continue;
-        const Eigen::Vector3d dir(x, y, z);
-        int best = 0;
-        for (size_t i = 1; i < pts.size(); ++i)
-          if (pts[i].dot(dir) > pts[best].dot(dir)) best = static_cast<int>(i);
-        if (std::find(extreme.begin(), extreme.end(), best) == extreme.end())
-          extreme.push_back(best);
-      }
+  // One pass over the points for all 26 directions (the first point wins ties).
+  std::array<Eigen::Vector3d, 26> dirs;
+  for (int k = 0, c = 0; c < 27; ++c) {
+    if (c != 13) dirs[k++] = Eigen::Vector3d(c / 9 - 1, c / 3 % 3 - 1, c % 3 - 1);
+  }
+  std::array<int, 26> best{};
+  std::array<double, 26> best_value;
+  for (int k = 0; k < 26; ++k) best_value[k] = pts.empty() ? 0.0 : pts[0].dot(dirs[k]);
+  for (size_t i = 1; i < pts.size(); ++i) {
+    for (int k = 0; k < 26; ++k) {
+      const double v = pts[i].dot(dirs[k]);
+      if (v > best_value[k]) best_value[k] = v, best[k] = static_cast<int>(i);
     }
   }
+  std::vector<int> extreme(best.begin(), best.end());
   std::sort(extreme.begin(), extreme.end());
+  extreme.erase(std::unique(extreme.begin(), extreme.end()), extreme.end());
   for (int i : extreme) extremes->push_back(pts[i]);
   if (extreme.size() < 4) return pts;
   Eigen::Matrix3Xd corners(3, static_cast<Eigen::Index>(extreme.size()));

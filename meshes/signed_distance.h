@@ -21,6 +21,15 @@ struct SignedDistanceResult {
   int triangle = -1;  ///< triangle of closest_point; -1 for an analytic primitive.
 };
 
+/// @brief A lower bound of the signed distance from a banded query's value (the SignedDistance
+/// overloads taking exact_below and relative_tolerance): the value itself inside the band or
+/// inside the object (an inside value may only overstate the depth), else the value over
+/// 1 + relative_tolerance.
+inline double BandedLowerBound(double distance, double exact_below, double relative_tolerance) {
+  if (distance <= 0 || distance < exact_below) return distance;
+  return distance / (1.0 + relative_tolerance);
+}
+
 /// @brief Exact closest point on a triangle mesh (AABB tree, nearest-first traversal) with the
 /// sign from angle-weighted pseudo-normals (Baerentzen & Aanaes 2005) of the closest feature
 /// (face, edge or vertex, by vertex index).

@@ -166,8 +166,7 @@ void GraspNlp::AddNear(bool touch_points) {
     // HandObjectOptions: the banded search keeps far queries cheap on fine meshes).
     constexpr double kTol = kinematics::HandObjectOptions{}.relative_tolerance;
     auto lower_bound = [&](const Eigen::Vector3d& p) {
-      const double d = object_.SignedDistance(p, 0.0, kTol).distance;
-      return d > 0 ? d / (1 + kTol) : d;
+      return meshes::BandedLowerBound(object_.SignedDistance(p, 0.0, kTol).distance, 0.0, kTol);
     };
     if (lower_bound(c_O) - hull.radius > act) continue;
     // Hull samples nearest the object (groups bounded by the 1-Lipschitz signed distance).

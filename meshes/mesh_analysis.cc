@@ -7,6 +7,7 @@
 
 #include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
+#include "meshes/internal/mesh_index.h"
 #include "meshes/triangle_mesh.h"
 
 namespace trigrasp::meshes {
@@ -23,10 +24,16 @@ int FindRoot(std::vector<int>& parent, int i) {
 }  // namespace
 
 MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
+  return internal::AnalyzeMesh(mesh, nullptr);
+}
+
+MeshLoadReport internal::AnalyzeMesh(const TriangleMesh& mesh, MeshIndex* index) {
   MeshLoadReport r;
   // Edges by vertex index; a used-twice edge is consistent when its two uses run opposite ways.
   {
-    const internal::EdgeGroups edges = internal::GroupEdges(mesh);
+    EdgeGroups local;
+    EdgeGroups& edges = index != nullptr ? index->edges : local;
+    edges = internal::GroupEdges(mesh);
     for (int g = 0; g < edges.num_groups(); ++g) {
       const int b = edges.group_begin[g], e = edges.group_begin[g + 1];
       int sum = 0;  // +1 per use from the lower to the higher vertex, -1 otherwise
@@ -57,7 +64,8 @@ MeshLoadReport AnalyzeMesh(const TriangleMesh& mesh) {
   // Threads only pay off on larger meshes; the result does not depend on them.
   const int threads = mesh.num_triangles() >= 20000 ? internal::AvailableThreads() : 1;
   const internal::SelfIntersectionCount crossings = internal::CountSelfIntersections(
-      mesh, internal::SelfIntersectionWorkBudget(mesh.num_triangles()), std::min(threads, 8));
+      mesh, internal::SelfIntersectionWorkBudget(mesh.num_triangles()), std::min(threads, 8),
+      index != nullptr ? &index->triangle_tree : nullptr);
   r.self_intersections = crossings.count;
   r.self_intersections_complete = crossings.complete;
   r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0 && r.inconsistent_edges == 0 &&

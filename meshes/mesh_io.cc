@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "meshes/internal/mesh_index.h"
 #include "meshes/internal/ply_check.h"
 #include "meshes/triangle_mesh.h"
 
@@ -314,6 +315,12 @@ TriangleMesh ReadWithAssimp(const std::string& path, bool join_corners) {
 
 TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
                       MeshLoadReport* report) {
+  return internal::LoadMesh(path, options, report, nullptr);
+}
+
+TriangleMesh internal::LoadMesh(const std::string& path, const MeshLoadOptions& options,
+                                MeshLoadReport* report, std::unique_ptr<MeshIndex>* index) {
+  if (index != nullptr) index->reset();
   if (!(options.scale == 0 || (std::isfinite(options.scale) && options.scale > 0))) {
     Fail(path,
          "scale must be finite and > 0 (or 0 for none), got " + std::to_string(options.scale));
@@ -346,8 +353,14 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
   // Topology is judged on the file's triangles: dropping a zero-area triangle with three distinct
   // indices would open an edge of an otherwise closed surface (it encloses no volume).
   MeshLoadReport analysis;
-  if (report != nullptr) analysis = AnalyzeMesh(mesh);
+  std::unique_ptr<MeshIndex> kept;
+  if (report != nullptr) {
+    if (index != nullptr) kept = std::make_unique<MeshIndex>();
+    analysis = AnalyzeMesh(mesh, kept.get());
+  }
   const int dropped = DropDegenerateTriangles(&mesh);
+  // The kept structures describe the analysed triangles at the file's scale.
+  if (dropped > 0 || options.scale > 0) kept.reset();
   if (mesh.num_triangles() == 0) {
     Fail(path, "no triangles (all " + std::to_string(dropped) + " are degenerate)");
   }
@@ -374,6 +387,7 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options,
                               std::to_string(dropped) + " degenerate triangles dropped");
     }
   }
+  if (index != nullptr) *index = std::move(kept);
   return mesh;
 }
 

@@ -14,6 +14,7 @@
 
 #include "meshes/data_directory.h"
 #include "meshes/internal/geometry.h"
+#include "meshes/internal/mesh_index.h"
 #include "meshes/procedural.h"
 
 namespace trigrasp::meshes {
@@ -29,6 +30,8 @@ struct ObjectModel::Impl {
   mutable std::mutex build_mutex;
   mutable std::optional<MeshRayCaster> caster;
   mutable std::optional<MeshDistanceField> field;
+  // The analysis' edge groups and triangle tree, until the query structures take them over.
+  mutable std::unique_ptr<internal::MeshIndex> index;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double torque_scale = 0;
   Eigen::AlignedBox3d bounds;
@@ -60,28 +63,31 @@ double MaxVertexDistance(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
 
 // The ray caster and the distance field share the mesh; they are independent, so they are built
 // at the same time on two threads when the machine has them (each build is deterministic).
+// Both read the analysis' edge groups; the field takes its triangle tree.
 void BuildQueryStructures(const ObjectModel::Impl* impl) {
+  internal::MeshIndex* index = impl->index.get();
   if (internal::AvailableThreads() > 1) {
     std::exception_ptr error;
     std::thread field([&] {
       try {
-        impl->field.emplace(impl->mesh);
+        impl->field.emplace(impl->mesh, index);
       } catch (...) {
         error = std::current_exception();
       }
     });
     try {
-      impl->caster.emplace(impl->mesh);
+      impl->caster.emplace(impl->mesh, index != nullptr ? &index->edges : nullptr);
     } catch (...) {
       field.join();
       throw;
     }
     field.join();
     if (error) std::rethrow_exception(error);
-    return;
+  } else {
+    impl->caster.emplace(impl->mesh, index != nullptr ? &index->edges : nullptr);
+    impl->field.emplace(impl->mesh, index);
   }
-  impl->caster.emplace(impl->mesh);
-  impl->field.emplace(impl->mesh);
+  impl->index.reset();
 }
 
 // The implementation with its query structures built (once, by the first caller; a failed build
@@ -105,19 +111,30 @@ ObjectModel::ObjectModel(std::shared_ptr<const Impl> impl) : impl_(std::move(imp
 
 ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source) {
   ValidateMesh(mesh, "object '" + source + "'");
-  MeshLoadReport report = AnalyzeMesh(mesh);
-  return FromMesh(std::move(mesh), std::move(source), std::move(report));
+  auto index = std::make_unique<internal::MeshIndex>();
+  MeshLoadReport report = internal::AnalyzeMesh(mesh, index.get());
+  return internal::ObjectFromAnalysedMesh(std::move(mesh), std::move(source), std::move(report),
+                                          std::move(index));
 }
 
 ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source, MeshLoadReport report) {
+  return internal::ObjectFromAnalysedMesh(std::move(mesh), std::move(source), std::move(report),
+                                          nullptr);
+}
+
+ObjectModel internal::ObjectFromAnalysedMesh(TriangleMesh mesh, std::string source,
+                                             MeshLoadReport report,
+                                             std::unique_ptr<MeshIndex> index) {
   ValidateMesh(mesh, "object '" + source + "'");
-  auto impl = std::make_shared<Impl>();
+  auto impl = std::make_shared<ObjectModel::Impl>();
   MeshMassProperties mp = ComputeMassProperties(mesh, true);
   if (report.closed && mp.volume < 0) {
-    // Closed but inside out: flip every triangle so normals point outward.
+    // Closed but inside out: flip every triangle so normals point outward. The edge groups
+    // follow the corner order; the triangle tree does not.
     mesh.triangles.row(1).swap(mesh.triangles.row(2));
     report.warnings.push_back("triangles were oriented inward; orientation flipped");
     mp = ComputeMassProperties(mesh, true);
+    if (index != nullptr) index->edges = internal::GroupEdges(mesh);
   }
   impl->solid = report.closed && mp.volume > 0;
   if (!impl->solid) mp = ComputeMassProperties(mesh, false);
@@ -130,6 +147,7 @@ ObjectModel ObjectModel::FromMesh(TriangleMesh mesh, std::string source, MeshLoa
   impl->mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
   impl->source = std::move(source);
   impl->report = std::move(report);
+  impl->index = std::move(index);
   return ObjectModel(std::move(impl));
 }
 
@@ -141,7 +159,8 @@ ObjectModel ObjectModel::FromPrimitive(const Primitive& primitive, std::string s
   }
   auto impl = std::make_shared<Impl>();
   impl->mesh = std::make_shared<const TriangleMesh>(Tessellate(primitive, resolution));
-  impl->report = AnalyzeMesh(*impl->mesh);
+  impl->index = std::make_unique<internal::MeshIndex>();
+  impl->report = internal::AnalyzeMesh(*impl->mesh, impl->index.get());
   impl->analytic = primitive;
   impl->solid = true;
   impl->volume = Volume(primitive.shape);
@@ -279,8 +298,10 @@ ObjectModel LoadObject(const std::string& path_or_spec, const MeshLoadOptions& o
     }
   }
   MeshLoadReport report;
-  TriangleMesh mesh = LoadMesh(path, options, &report);
-  return ObjectModel::FromMesh(std::move(mesh), path_or_spec, std::move(report));
+  std::unique_ptr<internal::MeshIndex> index;
+  TriangleMesh mesh = internal::LoadMesh(path, options, &report, &index);
+  return internal::ObjectFromAnalysedMesh(std::move(mesh), path_or_spec, std::move(report),
+                                          std::move(index));
 }
 
 }  // namespace trigrasp::meshes

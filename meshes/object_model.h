@@ -16,6 +16,13 @@
 
 namespace trigrasp::meshes {
 
+class ObjectModel;
+namespace internal {
+struct MeshIndex;
+ObjectModel ObjectFromAnalysedMesh(TriangleMesh mesh, std::string source, MeshLoadReport report,
+                                   std::unique_ptr<MeshIndex> index);
+}  // namespace internal
+
 /// @brief An object model: immutable after construction, thread-safe const queries, cheap to
 /// copy (copies share one immutable implementation).
 ///
@@ -90,6 +97,8 @@ class ObjectModel {
   struct Impl;
 
  private:
+  friend ObjectModel internal::ObjectFromAnalysedMesh(TriangleMesh, std::string, MeshLoadReport,
+                                                      std::unique_ptr<internal::MeshIndex>);
   explicit ObjectModel(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
 };

@@ -56,7 +56,7 @@ namespace {
 // and dropping a sliver (a, b, c) with b on a-c leaves the unpaired cycle a-c-b-a (024_bowl and
 // 025_mug have such slivers). A ray can slip through such a crack in either traversal; the parity
 // check then sends it to the robust pass, which is all the fast pass has to preserve.
-bool IsClosed(const TriangleMesh& mesh) {
+bool IsClosed(const TriangleMesh& mesh, const internal::EdgeGroups* known_edges) {
   // Each edge (by vertex index) must be used by two triangles in opposite directions, or by one
   // (unpaired, directed as that triangle uses it).
   for (int t = 0; t < mesh.num_triangles(); ++t) {
@@ -64,7 +64,9 @@ bool IsClosed(const TriangleMesh& mesh) {
       if (mesh.triangles(k, t) == mesh.triangles((k + 1) % 3, t)) return false;
     }
   }
-  const internal::EdgeGroups edges = internal::GroupEdges(mesh);
+  internal::EdgeGroups local;
+  if (known_edges == nullptr) local = internal::GroupEdges(mesh);
+  const internal::EdgeGroups& edges = known_edges != nullptr ? *known_edges : local;
   std::vector<std::pair<int, int>> unpaired;  // directed
   for (int g = 0; g < edges.num_groups(); ++g) {
     const int b = edges.group_begin[g], e = edges.group_begin[g + 1];
@@ -113,7 +115,11 @@ bool IsClosed(const TriangleMesh& mesh) {
 MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh)
     : MeshRayCaster(std::make_shared<const TriangleMesh>(mesh)) {}
 
-MeshRayCaster::MeshRayCaster(std::shared_ptr<const TriangleMesh> shared_mesh) {
+MeshRayCaster::MeshRayCaster(std::shared_ptr<const TriangleMesh> shared_mesh)
+    : MeshRayCaster(std::move(shared_mesh), nullptr) {}
+
+MeshRayCaster::MeshRayCaster(std::shared_ptr<const TriangleMesh> shared_mesh,
+                             const internal::EdgeGroups* edges) {
   if (shared_mesh == nullptr) throw std::invalid_argument("MeshRayCaster: no mesh");
   const TriangleMesh& mesh = *shared_mesh;
   ValidateMesh(mesh, "MeshRayCaster");
@@ -133,7 +139,7 @@ MeshRayCaster::MeshRayCaster(std::shared_ptr<const TriangleMesh> shared_mesh) {
                                              RTC_BUILD_QUALITY_HIGH);
   impl->lo = mesh.vertices.rowwise().minCoeff();
   impl->hi = mesh.vertices.rowwise().maxCoeff();
-  if (IsClosed(mesh)) {
+  if (IsClosed(mesh, edges)) {
     impl->fast = internal::BuildTriangleScene(impl->device, impl->buffers, RTC_SCENE_FLAG_NONE,
                                               RTC_BUILD_QUALITY_MEDIUM);
   }

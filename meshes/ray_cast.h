@@ -10,6 +10,10 @@
 
 namespace trigrasp::meshes {
 
+namespace internal {
+struct EdgeGroups;
+}  // namespace internal
+
 /// First intersection of a ray with a surface. All vectors in the object frame O.
 struct RayHit {
   double t = 0;  ///< distance from the ray origin along the unit direction (metres).
@@ -47,6 +51,8 @@ class MeshRayCaster {
   explicit MeshRayCaster(const TriangleMesh& mesh);
   /// Same, sharing the (immutable) mesh instead of copying it.
   explicit MeshRayCaster(std::shared_ptr<const TriangleMesh> mesh);
+  /// Same, reusing the mesh's edge groups (internal; null: grouped here).
+  MeshRayCaster(std::shared_ptr<const TriangleMesh> mesh, const internal::EdgeGroups* edges);
 
   /// @brief First hit of the ray origin + t * dir/|dir| with 0 <= t <= t_max.
   /// @param[in] dir any non-zero direction (normalised internally).

@@ -12,6 +12,7 @@
 #include "math/planes.h"
 #include "meshes/internal/edges.h"
 #include "meshes/internal/geometry.h"
+#include "meshes/internal/mesh_index.h"
 #include "meshes/internal/nearest_triangle.h"
 
 namespace trigrasp::meshes {
@@ -59,7 +60,11 @@ Eigen::Vector3d EdgeNormal(const MeshDistanceField::Impl& m, int s) {
 MeshDistanceField::MeshDistanceField(const TriangleMesh& mesh)
     : MeshDistanceField(std::make_shared<const TriangleMesh>(mesh)) {}
 
-MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_mesh) {
+MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_mesh)
+    : MeshDistanceField(std::move(shared_mesh), nullptr) {}
+
+MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_mesh,
+                                     internal::MeshIndex* index) {
   if (shared_mesh == nullptr) throw std::invalid_argument("MeshDistanceField: no mesh");
   const TriangleMesh& mesh = *shared_mesh;
   ValidateMesh(mesh, "MeshDistanceField");
@@ -79,7 +84,9 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
     }
   }
   {
-    const internal::EdgeGroups edges = internal::GroupEdges(mesh);
+    internal::EdgeGroups local;
+    if (index == nullptr) local = internal::GroupEdges(mesh);
+    const internal::EdgeGroups& edges = index != nullptr ? index->edges : local;
     impl->edge_partner.assign(3 * static_cast<size_t>(nt), -1);
     std::vector<Eigen::Vector3d> many;
     for (int g = 0; g < edges.num_groups(); ++g) {
@@ -120,7 +127,9 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
       impl->tree_vertex[i] = used_vertices[impl->vertex_tree.order()[i]];
     }
   }
-  impl->nearest = internal::NearestTriangleTree(mesh);
+  impl->nearest = index != nullptr
+                      ? internal::NearestTriangleTree(mesh, std::move(index->triangle_tree))
+                      : internal::NearestTriangleTree(mesh);
   impl_ = std::move(impl);
 }
 

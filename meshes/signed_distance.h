@@ -12,6 +12,10 @@
 
 namespace trigrasp::meshes {
 
+namespace internal {
+struct MeshIndex;
+}  // namespace internal
+
 /// Signed distance of a query point to a surface, in the object frame O.
 struct SignedDistanceResult {
   double distance = 0;  ///< < 0 inside, > 0 outside (metres).
@@ -43,6 +47,9 @@ class MeshDistanceField {
   explicit MeshDistanceField(const TriangleMesh& mesh);
   /// Same, sharing the (immutable) mesh instead of copying it.
   explicit MeshDistanceField(std::shared_ptr<const TriangleMesh> mesh);
+  /// Same, reusing the mesh's analysis (internal; may be null): its edge groups are read and its
+  /// triangle tree is moved out.
+  MeshDistanceField(std::shared_ptr<const TriangleMesh> mesh, internal::MeshIndex* index);
 
   /// Signed distance, gradient and closest point of p_OQ.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ) const;

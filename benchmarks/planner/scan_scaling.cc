@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "kinematics/hand_model.h"
+#include "meshes/internal/mesh_index.h"
 #include "meshes/object_model.h"
 #include "meshes/primitive_fit.h"
 
@@ -227,14 +228,17 @@ Stages MeasureStages(const std::string& path, int repetitions) {
         meshes::TriangleMesh mesh = meshes::LoadMesh(path);
         read.push_back(MsSince(t));
         t = Clock::now();
-        meshes::MeshLoadReport report = meshes::AnalyzeMesh(mesh);
+        // As LoadObject does: the analysis keeps its edge groups and triangle tree for the
+        // query structures.
+        auto index = std::make_unique<meshes::internal::MeshIndex>();
+        meshes::MeshLoadReport report = meshes::internal::AnalyzeMesh(mesh, index.get());
         analysis.push_back(MsSince(t));
         s.triangles = mesh.num_triangles();
         s.vertices = mesh.num_vertices();
         const double before = ResidentMb();
         t = Clock::now();
-        const meshes::ObjectModel o =
-            meshes::ObjectModel::FromMesh(std::move(mesh), path, std::move(report));
+        const meshes::ObjectModel o = meshes::internal::ObjectFromAnalysedMesh(
+            std::move(mesh), path, std::move(report), std::move(index));
         o.distance_field();  // builds the query structures (on first use) as planning does
         object.push_back(MsSince(t));
         object_mb.push_back(ResidentMb() - before);
@@ -402,7 +406,8 @@ int RunScanScaling(int argc, char** argv) {
      << " x " << o.semi_axes.z() << " m (OBJ, 17 significant digits). In-process medians of "
      << o.repetitions
      << " runs in one forked child per mesh: read = `LoadMesh` without analysis; analysis = "
-        "`AnalyzeMesh` (edges, shells, self-intersections); object = `ObjectModel::FromMesh` "
+        "`AnalyzeMesh` (edges, shells, self-intersections; its edge groups and triangle tree "
+        "are kept for the query structures, as `LoadObject` does); object = the `ObjectModel` "
         "and its first query (frame, ray caster, distance field); fit = `FitPrimitive`; object MB "
         "= resident growth during both. Whole process: `trigrasp info FILE` and `trigrasp plan "
         "FILE --seed 1`, "

@@ -432,13 +432,10 @@ bool TraversePairs(const TriangleMesh& mesh, const std::vector<Eigen::AlignedBox
   return true;
 }
 
-}  // namespace
-
-SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work,
-                                             int threads) {
+SelfIntersectionCount CountCrossings(const TriangleMesh& mesh,
+                                     const std::vector<Eigen::AlignedBox3d>& boxes,
+                                     const AabbTree& tree, long long max_work, int threads) {
   SelfIntersectionCount result;
-  const auto boxes = TriangleBoxes(mesh);
-  const AabbTree tree(boxes, threads);
   if (tree.empty()) return result;
   // The pairs are independent: with several threads, the traversal is split into subtasks. Every
   // pair is visited once whatever the order, so a traversal that ends under the budget has the
@@ -502,6 +499,17 @@ SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long
   }
   std::vector<std::pair<int, int>> stack = {{0, 0}};
   result.complete = TraversePairs(mesh, boxes, tree, &stack, max_work, &result.count, &result.work);
+  return result;
+}
+
+}  // namespace
+
+SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work,
+                                             int threads, AabbTree* tree) {
+  const auto boxes = TriangleBoxes(mesh);
+  AabbTree built(boxes, threads);
+  const SelfIntersectionCount result = CountCrossings(mesh, boxes, built, max_work, threads);
+  if (tree != nullptr) *tree = std::move(built);
   return result;
 }
 

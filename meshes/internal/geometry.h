@@ -100,9 +100,10 @@ long long SelfIntersectionWorkBudget(long long num_triangles);
 
 /// Self-intersecting triangle pairs (sharing no vertex index; touching does not count), over a
 /// bounding-box tree; stops (complete = false) once `max_work` node and triangle pairs have been
-/// examined, in depth-first order. The result does not depend on `threads`.
+/// examined, in depth-first order. The result does not depend on `threads`. With `tree`, the
+/// bounding-box tree it built (AabbTree(TriangleBoxes(mesh))) is moved there.
 SelfIntersectionCount CountSelfIntersections(const TriangleMesh& mesh, long long max_work,
-                                             int threads = 1);
+                                             int threads = 1, AabbTree* tree = nullptr);
 
 /// CPUs this process may run on (its affinity mask, e.g. 1 under `taskset -c 0`), at least 1.
 int AvailableThreads();

@@ -1,11 +1,19 @@
 #include "meshes/internal/nearest_triangle.h"
 
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 namespace trigrasp::meshes::internal {
 
 NearestTriangleTree::NearestTriangleTree(const TriangleMesh& mesh, int threads)
-    : tree_(TriangleBoxes(mesh), threads) {
+    : NearestTriangleTree(mesh, AabbTree(TriangleBoxes(mesh), threads)) {}
+
+NearestTriangleTree::NearestTriangleTree(const TriangleMesh& mesh, AabbTree tree)
+    : tree_(std::move(tree)) {
+  if (static_cast<int>(tree_.order().size()) != mesh.num_triangles()) {
+    throw std::invalid_argument("NearestTriangleTree: the tree is not over this mesh's triangles");
+  }
   const int nt = mesh.num_triangles();
   packed_.resize(9 * static_cast<size_t>(nt));
   const auto& order = tree_.order();

@@ -24,6 +24,8 @@ class NearestTriangleTree {
   NearestTriangleTree() = default;
   /// The tree over the mesh's triangles; `threads` builds subtrees in parallel (same tree).
   explicit NearestTriangleTree(const TriangleMesh& mesh, int threads = 1);
+  /// Over `tree`, which must be AabbTree(TriangleBoxes(mesh)) (e.g. the analysis' tree).
+  NearestTriangleTree(const TriangleMesh& mesh, AabbTree tree);
 
   /// The closest point of the mesh to p if it is closer than sqrt(max_d2) (else slot = -1 and
   /// d2 = max_d2).

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "meshes/procedural.h"
 #include "tests/meshes/test_util.h"
 
 namespace trigrasp::meshes {
@@ -236,6 +237,36 @@ TEST(ObjectModelTest, InsideOutClosedMeshIsFlipped) {
   EXPECT_LT(o.SignedDistance(Eigen::Vector3d::Zero()).distance, 0);
   ASSERT_FALSE(o.report().warnings.empty());
   EXPECT_NE(o.report().warnings.back().find("flipped"), std::string::npos);
+}
+
+// A loaded object's ray caster and distance field reuse the analysis' edge groups and triangle
+// tree; they must answer exactly as structures built afresh on the object's final mesh, also
+// when the loader's mesh was inside out (flipped after the analysis: its edges are regrouped).
+TEST(ObjectModelTest, StructuresReusingTheAnalysisAnswerAsFreshOnes) {
+  // The cup: two shells, concave where the handle meets the body.
+  TriangleMesh inverted = MakeCup();
+  inverted.triangles.row(1).swap(inverted.triangles.row(2));
+  for (const ObjectModel& o :
+       {LoadObject("013_apple"), ObjectModel::FromMesh(inverted, "inverted")}) {
+    const MeshDistanceField field(o.mesh());
+    const MeshRayCaster caster(o.mesh());
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n(0.0, 0.05);
+    for (int i = 0; i < 2000; ++i) {
+      const Eigen::Vector3d p = o.center() + Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const SignedDistanceResult a = o.SignedDistance(p), b = field.SignedDistance(p);
+      ASSERT_EQ(a.distance, b.distance) << o.source() << " at " << p.transpose();
+      EXPECT_EQ(a.gradient, b.gradient);
+      EXPECT_EQ(a.closest_point, b.closest_point);
+      const Eigen::Vector3d dir(n(rng), n(rng), n(rng));
+      const auto ha = o.CastRay(p, dir), hb = caster.CastRay(p, dir);
+      ASSERT_EQ(ha.has_value(), hb.has_value());
+      if (ha) {
+        EXPECT_EQ(ha->t, hb->t);
+        EXPECT_EQ(ha->smooth_normal, hb->smooth_normal);
+      }
+    }
+  }
 }
 
 TEST(LoadObjectTest, SpecsProceduralNamesAndFiles) {

@@ -16,6 +16,7 @@
 
 #include "meshes/internal/edges.h"
 #include "meshes/internal/embree_scene.h"
+#include "meshes/internal/large_buffer.h"
 #include "meshes/internal/normals.h"
 
 namespace trigrasp::meshes {
@@ -31,7 +32,7 @@ static_assert(sizeof(PackedTriangle) == 12 * sizeof(double), "no padding");
 
 struct MeshRayCaster::Impl {
   std::shared_ptr<const TriangleMesh> mesh;
-  std::vector<PackedTriangle> packed;
+  internal::LargeVector<PackedTriangle> packed;
   internal::EmbreeBuffers buffers;  // shared by both scenes
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;  // robust (watertight) traversal

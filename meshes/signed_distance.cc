@@ -113,7 +113,7 @@ MeshDistanceField::MeshDistanceField(std::shared_ptr<const TriangleMesh> shared_
       for (int k = 0; k < 3; ++k) used[mesh.triangles(k, t)] = 1;
     }
     std::vector<int> used_vertices;
-    std::vector<Eigen::AlignedBox3d> points;
+    internal::BoxVector points;
     used_vertices.reserve(nv);
     points.reserve(nv);
     for (int v = 0; v < nv; ++v) {

@@ -33,22 +33,22 @@ int SubtreeNodes(int count, int /*depth*/) { return SubtreeNodesPair(count).firs
 
 }  // namespace
 
-AabbTree::AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int threads) {
-  if (boxes.empty()) return;
-  std::vector<Item> items(boxes.size());
-  for (size_t i = 0; i < boxes.size(); ++i) {
+AabbTree::AabbTree(const Eigen::AlignedBox3d* boxes, std::size_t count, int threads) {
+  if (count == 0) return;
+  LargeVector<Item> items(count);
+  for (size_t i = 0; i < count; ++i) {
     const Eigen::Vector3d c = boxes[i].center();
     items[i] = {{c.x(), c.y(), c.z()}, static_cast<int>(i)};
   }
-  const int n = static_cast<int>(boxes.size());
+  const int n = static_cast<int>(count);
   nodes_.resize(SubtreeNodes(n, 0));
   Build(boxes, items, 0, n, 0, 0, std::max(1, threads));
-  order_.resize(boxes.size());
+  order_.resize(count);
   for (size_t i = 0; i < items.size(); ++i) order_[i] = items[i].index;
 }
 
-void AabbTree::Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Item>& items,
-                     int begin, int end, int depth, int node, int threads) {
+void AabbTree::Build(const Eigen::AlignedBox3d* boxes, LargeVector<Item>& items, int begin, int end,
+                     int depth, int node, int threads) {
   Node& out = nodes_[node];
   if (end - begin <= kLeafSize || depth >= kMaxDepth - 2) {
     Eigen::AlignedBox3d box;
@@ -90,8 +90,8 @@ void AabbTree::Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<
   out.right = right;
 }
 
-std::vector<Eigen::AlignedBox3d> TriangleBoxes(const TriangleMesh& mesh) {
-  std::vector<Eigen::AlignedBox3d> boxes(mesh.num_triangles());
+BoxVector TriangleBoxes(const TriangleMesh& mesh) {
+  BoxVector boxes(mesh.num_triangles());
   for (int t = 0; t < mesh.num_triangles(); ++t) {
     Eigen::AlignedBox3d b;
     for (int k = 0; k < 3; ++k) b.extend(mesh.vertices.col(mesh.triangles(k, t)));
@@ -391,9 +391,9 @@ namespace {
 
 // Depth-first traversal of node pairs from `stack` (see CountSelfIntersections); false when the
 // work reached max_work with pairs left.
-bool TraversePairs(const TriangleMesh& mesh, const std::vector<Eigen::AlignedBox3d>& boxes,
-                   const AabbTree& tree, std::vector<std::pair<int, int>>* stack,
-                   long long max_work, int* count, long long* work) {
+bool TraversePairs(const TriangleMesh& mesh, const BoxVector& boxes, const AabbTree& tree,
+                   std::vector<std::pair<int, int>>* stack, long long max_work, int* count,
+                   long long* work) {
   const auto& nodes = tree.nodes();
   const auto& order = tree.order();
   while (!stack->empty()) {
@@ -432,8 +432,7 @@ bool TraversePairs(const TriangleMesh& mesh, const std::vector<Eigen::AlignedBox
   return true;
 }
 
-SelfIntersectionCount CountCrossings(const TriangleMesh& mesh,
-                                     const std::vector<Eigen::AlignedBox3d>& boxes,
+SelfIntersectionCount CountCrossings(const TriangleMesh& mesh, const BoxVector& boxes,
                                      const AabbTree& tree, long long max_work, int threads) {
   SelfIntersectionCount result;
   if (tree.empty()) return result;

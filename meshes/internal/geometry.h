@@ -6,9 +6,13 @@
 #include <array>
 #include <vector>
 
+#include "meshes/internal/large_buffer.h"
 #include "meshes/triangle_mesh.h"
 
 namespace trigrasp::meshes::internal {
+
+/// Boxes of a mesh's elements (large-buffer storage).
+using BoxVector = LargeVector<Eigen::AlignedBox3d>;
 
 /// Flat AABB tree over boxes (one per primitive); leaves hold up to kLeafSize primitives.
 class AabbTree {
@@ -28,9 +32,13 @@ class AabbTree {
   /// Builds by median split along the largest extent of the centroid bounds (nodes in depth-first
   /// order, left subtree first). With threads > 1, subtrees are built in parallel into the same
   /// layout: the tree does not depend on the number of threads.
-  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int threads = 1);
+  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int threads = 1)
+      : AabbTree(boxes.data(), boxes.size(), threads) {}
+  explicit AabbTree(const BoxVector& boxes, int threads = 1)
+      : AabbTree(boxes.data(), boxes.size(), threads) {}
+  AabbTree(const Eigen::AlignedBox3d* boxes, std::size_t count, int threads);
 
-  const std::vector<Node>& nodes() const { return nodes_; }
+  const LargeVector<Node>& nodes() const { return nodes_; }
   const std::vector<int>& order() const { return order_; }
   bool empty() const { return nodes_.empty(); }
 
@@ -39,14 +47,14 @@ class AabbTree {
     double centre[3];
     int index;
   };
-  void Build(const std::vector<Eigen::AlignedBox3d>& boxes, std::vector<Item>& items, int begin,
-             int end, int depth, int node, int threads);
-  std::vector<Node> nodes_;
+  void Build(const Eigen::AlignedBox3d* boxes, LargeVector<Item>& items, int begin, int end,
+             int depth, int node, int threads);
+  LargeVector<Node> nodes_;
   std::vector<int> order_;
 };
 
 /// Bounding boxes of the mesh triangles.
-std::vector<Eigen::AlignedBox3d> TriangleBoxes(const TriangleMesh& mesh);
+BoxVector TriangleBoxes(const TriangleMesh& mesh);
 
 /// Which feature of a triangle the closest point lies on.
 enum class TriangleFeature { kFace, kEdge01, kEdge12, kEdge20, kVertex0, kVertex1, kVertex2 };

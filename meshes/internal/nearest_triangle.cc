@@ -29,7 +29,7 @@ namespace {
 // Nearest-first traversal: skip(b, best_d2) says whether a box at squared distance b can be
 // passed over given the best squared distance so far.
 template <typename Skip>
-NearestTriangle Search(const AabbTree& tree, const std::vector<double>& packed,
+NearestTriangle Search(const AabbTree& tree, const LargeVector<double>& packed,
                        const Eigen::Vector3d& p, double start_d2, const Skip& skip) {
   NearestTriangle best;
   best.d2 = start_d2;

@@ -45,7 +45,7 @@ class NearestTriangleTree {
  private:
   AabbTree tree_;
   // Triangle vertices packed per triangle (cache-friendly): 9 doubles per triangle, tree order.
-  std::vector<double> packed_;
+  LargeVector<double> packed_;
 };
 
 }  // namespace trigrasp::meshes::internal

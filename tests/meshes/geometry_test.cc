@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <random>
 #include <vector>
 
+#include "meshes/internal/large_buffer.h"
 #include "meshes/internal/nearest_triangle.h"
 
 namespace trigrasp::meshes::internal {
@@ -84,6 +86,28 @@ TEST(AabbTreeTest, EqualsTheReferenceBuildForAnyThreadCount) {
 // The tree's nearest-first search against a scan of every triangle: the same squared distance
 // (each candidate is computed by the same ClosestPointOnTriangle, so exactly), and a closest
 // point at that distance; with a bound below the distance, nothing is found.
+TEST(LargeBufferTest, LargeArraysAreHugePageAlignedAndBehaveAsVectors) {
+  // Below the threshold: the standard allocator; from it up: 2 MiB-aligned storage. Either way
+  // the vector keeps what is written through resizes, copies and growth.
+  for (const std::size_t n : {std::size_t{1000}, kLargeBufferBytes / sizeof(double) + 7}) {
+    LargeVector<double> v(n);
+    if (n * sizeof(double) >= kLargeBufferBytes) {
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % kHugePageBytes, 0u);
+    }
+    std::iota(v.begin(), v.end(), 0.5);
+    LargeVector<double> copy = v;
+    copy.resize(2 * n);
+    copy.push_back(-1);
+    ASSERT_EQ(copy.size(), 2 * n + 1);
+    EXPECT_TRUE(std::equal(v.begin(), v.end(), copy.begin()));
+    EXPECT_EQ(copy.back(), -1);
+    EXPECT_EQ(copy[n - 1], static_cast<double>(n - 1) + 0.5);
+  }
+  // Elements with constructors are still constructed.
+  const LargeVector<Eigen::AlignedBox3d> boxes(4);
+  for (const auto& b : boxes) EXPECT_TRUE(b.isEmpty());
+}
+
 TEST(NearestTriangleTreeTest, EqualsTheScanOfEveryTriangle) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -15,9 +15,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "meshes/internal/large_buffer.h"
 #include "meshes/internal/mesh_index.h"
 #include "meshes/internal/ply_check.h"
 #include "meshes/triangle_mesh.h"
@@ -53,6 +55,23 @@ std::string ReadFile(const std::string& path) {
     data.resize(static_cast<size_t>(in.gcount()));
   }
   if (in.bad()) Fail(path, "read error");
+  return data;
+}
+
+// The file's bytes and a terminating NUL (so number parsing cannot run past the end), in a large
+// buffer: a scan's OBJ runs to 100 MB, and a string would be zeroed before being read into.
+internal::LargeVector<char> ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) Fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  const std::streamoff size = std::max<std::streamoff>(in.tellg(), 0);
+  internal::LargeVector<char> data(static_cast<size_t>(size) + 1);
+  if (size > 0) {
+    in.seekg(0);
+    in.read(data.data(), size);
+    data.resize(static_cast<size_t>(in.gcount()) + 1);
+  }
+  if (in.bad()) Fail(path, "read error");
+  data.back() = '\0';
   return data;
 }
 
@@ -107,7 +126,7 @@ long ParseLong(const char* p, const char** next) {
 }
 
 // Lines whose first non-blank characters are `c` and a blank (an upper bound for reserving).
-size_t CountLinesStartingWith(const std::string& text, char c) {
+size_t CountLinesStartingWith(std::string_view text, char c) {
   size_t n = 0;
   for (size_t pos = 0; pos < text.size();) {
     size_t s = pos;
@@ -122,21 +141,22 @@ size_t CountLinesStartingWith(const std::string& text, char c) {
 
 // ---- OBJ: own reader keeping the file's vertex indexing (assimp would unroll face corners) ----
 TriangleMesh ReadObj(const std::string& path) {
-  const std::string text = ReadFile(path);
+  const internal::LargeVector<char> buffer = ReadTextFile(path);
+  const std::string_view text(buffer.data(), buffer.size() - 1);  // NUL-terminated
   std::vector<double> v;
   std::vector<int> f;
   v.reserve(3 * CountLinesStartingWith(text, 'v'));
   f.reserve(3 * CountLinesStartingWith(text, 'f'));
   std::vector<int> poly;
-  const char* const end_of_text = text.c_str() + text.size();
+  const char* const end_of_text = text.data() + text.size();
   size_t pos = 0;
   int line_no = 0;
   while (pos < text.size()) {
     const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
     const size_t end = nl == nullptr ? text.size() : static_cast<const char*>(nl) - text.data();
     ++line_no;
-    const char* s = text.c_str() + pos;
-    const char* e = text.c_str() + end;
+    const char* s = text.data() + pos;
+    const char* e = text.data() + end;
     pos = end + 1;
     while (s < e && (*s == ' ' || *s == '\t')) ++s;
     if (e - s < 2) continue;

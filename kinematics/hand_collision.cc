@@ -53,9 +53,33 @@ void VertexPenetration(const LinkHull& hull, const Eigen::Isometry3d& X_OL,
   d->direction = -n_O;  // moving that face inwards (against n) pushes it off the vertex
 }
 
+// The object's distance queries: sd(p, band) is exact where |d| < band (see HandObjectOptions);
+// sd.Below(p, bound, &r) sets r to the exact value when d < bound, else returns false.
+struct ObjectQueries {
+  const meshes::ObjectModel& object;
+  double relative_tolerance;
+  meshes::SignedDistanceResult operator()(const Eigen::Vector3d& p, double band) const {
+    return object.SignedDistance(p, band, relative_tolerance);
+  }
+  bool Below(const Eigen::Vector3d& p, double bound, meshes::SignedDistanceResult* r) const {
+    return object.SignedDistanceBelow(p, bound, r);
+  }
+};
+
+// A bare distance field: every query exact.
+struct FieldQueries {
+  const meshes::MeshDistanceField& field;
+  meshes::SignedDistanceResult operator()(const Eigen::Vector3d& p, double) const {
+    return field.SignedDistance(p);
+  }
+  bool Below(const Eigen::Vector3d& p, double bound, meshes::SignedDistanceResult* r) const {
+    *r = field.SignedDistance(p);
+    return r->distance < bound;
+  }
+};
+
 /// Min over one link's hull samples of the object's signed distance, and the vertex
-/// penetration above (see header). sd(p, band) is exact where |d| < band (see
-/// HandObjectOptions).
+/// penetration above (see header); sd is ObjectQueries or FieldQueries.
 template <typename SignedDistanceFn>
 LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
                               const Eigen::Isometry3d& X_OH, const SignedDistanceFn& sd,
@@ -98,8 +122,8 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
   };
   // Wide enough that the lower bound of a sample beyond it is still >= the cutoff, so a link
   // within the cutoff keeps its exact minimum.
-  const double sample_band = (1.0 + options.relative_tolerance) *
-                             std::max(options.exact_band_m, std::abs(options.cutoff_m));
+  const double exact_limit = std::max(options.exact_band_m, std::abs(options.cutoff_m));
+  const double sample_band = (1.0 + options.relative_tolerance) * exact_limit;
   // Cached bounds are lower bounds that may be stale (lower than the group's own bound): a group
   // they do not prune is bounded afresh before its samples are.
   const bool cached = cache != nullptr && cache->bound.size() == static_cast<std::size_t>(sorted);
@@ -128,7 +152,16 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     }
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
-      const meshes::SignedDistanceResult r = sd(p_O, sample_band);
+      meshes::SignedDistanceResult r;
+      if (d.distance > 0 && d.distance <= exact_limit) {
+        // The best so far is exact and outside: a sample can only matter if it is nearer, and
+        // any value the full query would give a sample not nearer is >= the best (an exact one,
+        // or a lower bound beyond exact_limit). The bounded query skips those cheaply.
+        if (!sd.Below(p_O, d.distance, &r)) continue;
+        if (!(std::abs(r.distance) < sample_band)) r = sd(p_O, sample_band);  // deep inside
+      } else {
+        r = sd(p_O, sample_band);
+      }
       const double lower =
           meshes::BandedLowerBound(r.distance, sample_band, options.relative_tolerance);
       if (lower < d.distance) {
@@ -193,12 +226,8 @@ void ObjectDistancesImpl(const HandModel& model, const HandData& data,
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::ObjectModel& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
-  ObjectDistancesImpl(
-      model, data, X_OH,
-      [&](const Eigen::Vector3d& p, double band) {
-        return object.SignedDistance(p, band, options.relative_tolerance);
-      },
-      object.distance_field(), options, out);
+  ObjectDistancesImpl(model, data, X_OH, ObjectQueries{object, options.relative_tolerance},
+                      object.distance_field(), options, out);
 }
 
 LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
@@ -210,12 +239,8 @@ LinkDistance LinkObjectDistance(const HandModel& model, const HandData& data,
     throw std::invalid_argument("LinkObjectDistance: link " + std::to_string(link) +
                                 " is not a link with a hull");
   }
-  return LinkDistanceImpl(
-      model, data, X_OH,
-      [&](const Eigen::Vector3d& p, double band) {
-        return object.SignedDistance(p, band, options.relative_tolerance);
-      },
-      object.distance_field(), options, link, bounds);
+  return LinkDistanceImpl(model, data, X_OH, ObjectQueries{object, options.relative_tolerance},
+                          object.distance_field(), options, link, bounds);
 }
 
 void GroupBounds::Moved(double moved_m) {
@@ -225,9 +250,7 @@ void GroupBounds::Moved(double moved_m) {
 void HandObjectDistances(const HandModel& model, const HandData& data,
                          const Eigen::Isometry3d& X_OH, const meshes::MeshDistanceField& object,
                          const HandObjectOptions& options, std::vector<LinkDistance>* out) {
-  ObjectDistancesImpl(
-      model, data, X_OH, [&](const Eigen::Vector3d& p, double) { return object.SignedDistance(p); },
-      object, options, out);
+  ObjectDistancesImpl(model, data, X_OH, FieldQueries{object}, object, options, out);
 }
 
 void HandTableDistances(const HandModel& model, const HandData& data, const Eigen::Isometry3d& X_OH,

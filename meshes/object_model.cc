@@ -90,6 +90,23 @@ void BuildQueryStructures(const ObjectModel::Impl* impl) {
   impl->index.reset();
 }
 
+// Whether p is inside a closed, outward-oriented surface: a ray from an inside point first meets
+// a triangle it leaves through (normal along the ray), from an outside point one it enters or
+// none. Three fixed oblique directions, so that a ray grazing a triangle (its normal nearly
+// across the ray) is retried. 1 inside, 0 outside, -1 undecided (every ray grazed).
+int SideByRays(const ObjectModel::Impl& m, const Eigen::Vector3d& p) {
+  static constexpr double kDirections[3][3] = {
+      {0.48, 0.6, 0.64}, {-0.64, 0.48, -0.6}, {0.6, -0.64, 0.48}};
+  for (const auto& d : kDirections) {
+    const Eigen::Vector3d dir(d[0], d[1], d[2]);
+    const std::optional<RayHit> hit = m.caster->CastRay(p, dir);
+    if (!hit) return 0;
+    const double side = hit->face_normal.dot(dir);
+    if (std::abs(side) >= 1e-3) return side > 0 ? 1 : 0;
+  }
+  return -1;
+}
+
 // The implementation with its query structures built (once, by the first caller; a failed build
 // throws and is retried by the next call).
 const ObjectModel::Impl& Queries(const ObjectModel::Impl& impl) {
@@ -217,27 +234,39 @@ SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ, do
   bool exact = false;
   SignedDistanceResult r = m.field->SignedDistance(p_OQ, exact_below, relative_tolerance, &exact);
   if (exact) return r;
-  // A closed, outward-oriented surface: a ray from an inside point first meets a triangle it
-  // leaves through (normal along the ray), from an outside point one it enters or none. Three
-  // fixed oblique directions, so that a ray grazing a triangle (its normal nearly across the
-  // ray) is retried.
-  static constexpr double kDirections[3][3] = {
-      {0.48, 0.6, 0.64}, {-0.64, 0.48, -0.6}, {0.6, -0.64, 0.48}};
-  for (const auto& d : kDirections) {
-    const Eigen::Vector3d dir(d[0], d[1], d[2]);
-    const std::optional<RayHit> hit = m.caster->CastRay(p_OQ, dir);
-    double side = -1;  // outside when no triangle is met
-    if (hit) {
-      side = hit->face_normal.dot(dir);
-      if (std::abs(side) < 1e-3) continue;
-    }
-    if ((side > 0) != (r.distance < 0)) {
-      r.distance = -r.distance;
-      r.gradient = -r.gradient;
-    }
-    return r;
+  const int inside = SideByRays(m, p_OQ);
+  if (inside < 0) return m.field->SignedDistance(p_OQ);
+  if ((inside == 1) != (r.distance < 0)) {
+    r.distance = -r.distance;
+    r.gradient = -r.gradient;
   }
-  return m.field->SignedDistance(p_OQ);
+  return r;
+}
+
+bool ObjectModel::SignedDistanceBelow(const Eigen::Vector3d& p_OQ, double bound,
+                                      SignedDistanceResult* out) const {
+  if (!(bound > 0)) throw std::invalid_argument("SignedDistanceBelow: bound must be > 0");
+  if (impl_->analytic) {
+    const SignedDistanceResult r = PrimitiveSignedDistance(*impl_->analytic, p_OQ);
+    if (!(r.distance < bound)) return false;
+    *out = r;
+    return true;
+  }
+  const Impl& m = Queries(*impl_);
+  if (m.field->SignedDistanceWithin(p_OQ, bound, out)) return true;
+  // |d| >= bound: only the side is left to settle (an open mesh's side is its nearest surface's).
+  if (m.solid) {
+    const int inside = SideByRays(m, p_OQ);
+    if (inside == 0) return false;
+    if (inside == 1) {
+      *out = m.field->SignedDistance(p_OQ);
+      return true;
+    }
+  }
+  const SignedDistanceResult r = m.field->SignedDistance(p_OQ);
+  if (!(r.distance < bound)) return false;
+  *out = r;
+  return true;
 }
 
 std::string BundledYcbFolder() { return DataDirectory() + "/meshes/data/ycb"; }

@@ -194,6 +194,16 @@ SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p)
   return FromNearest(*impl_, p, impl_->nearest.Find(p, std::numeric_limits<double>::infinity()));
 }
 
+bool MeshDistanceField::SignedDistanceWithin(const Eigen::Vector3d& p, double bound,
+                                             SignedDistanceResult* out) const {
+  // The traversal visits the boxes nearer than the bound in the same order as the unbounded one,
+  // so it ends on the same nearest point.
+  const internal::NearestTriangle best = impl_->nearest.Find(p, bound * bound);
+  if (best.slot < 0) return false;
+  *out = FromNearest(*impl_, p, best);
+  return true;
+}
+
 SignedDistanceResult MeshDistanceField::SignedDistance(const Eigen::Vector3d& p, double exact_below,
                                                        double relative_tolerance,
                                                        bool* exact) const {

@@ -63,6 +63,11 @@ class MeshDistanceField {
   /// constant as the mesh gets finer; an exact one grows with the resolution.
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ, double exact_below,
                                       double relative_tolerance, bool* exact) const;
+  /// @brief SignedDistance() of a point nearer the surface than `bound`: true and *out set to
+  /// exactly what SignedDistance(p_OQ) returns when |d| < bound; false (and *out untouched) when
+  /// |d| >= bound. Its cost shrinks with the bound (only boxes nearer than it are visited).
+  bool SignedDistanceWithin(const Eigen::Vector3d& p_OQ, double bound,
+                            SignedDistanceResult* out) const;
   /// Unsigned distance only, pruned by `upper_bound` (returns upper_bound if nothing is closer).
   double UnsignedDistance(const Eigen::Vector3d& p_OQ,
                           double upper_bound = std::numeric_limits<double>::infinity()) const;

@@ -176,6 +176,57 @@ TEST(ObjectModelTest, BandedSignedDistanceOfAnOpenMeshIsExact) {
   }
 }
 
+// SignedDistanceBelow against the full query: the same result wherever d < bound (inside points
+// at any depth, and the bowl's and scissors' thin walls), false exactly where d >= bound; on a
+// closed scan, an open mesh and an analytic primitive.
+TEST(ObjectModelTest, SignedDistanceBelowAgreesWithTheFullQuery) {
+  Primitive sphere;
+  sphere.shape = Sphere{0.05};
+  TriangleMesh open = Tessellate(sphere, 24);
+  open.triangles.conservativeResize(3, open.num_triangles() - 4);
+  std::mt19937_64 rng(13);
+  for (const ObjectModel& o :
+       {LoadObject("024_bowl"), LoadObject("037_scissors"), LoadObject("013_apple"),
+        ObjectModel::FromMesh(open, "open sphere"), LoadObject("cylinder:0.03,0.1")}) {
+    const double r = o.torque_scale();
+    std::normal_distribution<double> n(0.0, 0.6 * r);
+    std::uniform_real_distribution<double> log_bound(std::log(1e-5), std::log(0.05));
+    int below = 0, above = 0, inside = 0;
+    std::normal_distribution<double> near(0.0, 0.003);
+    std::uniform_int_distribution<int> vertex(0, o.mesh().num_vertices() - 1);
+    for (int i = 0; i < 1500; ++i) {
+      // Half anywhere around the object, half within millimetres of its surface.
+      const Eigen::Vector3d p =
+          i % 2 == 0 ? Eigen::Vector3d(o.center() + Eigen::Vector3d(n(rng), n(rng), n(rng)))
+                     : Eigen::Vector3d(o.mesh().vertices.col(vertex(rng)) +
+                                       Eigen::Vector3d(near(rng), near(rng), near(rng)));
+      const double bound = std::exp(log_bound(rng));
+      const SignedDistanceResult full = o.SignedDistance(p);
+      SignedDistanceResult got;
+      got.distance = 123;
+      const bool found = o.SignedDistanceBelow(p, bound, &got);
+      ASSERT_EQ(found, full.distance < bound) << o.source() << " at " << p.transpose() << ", d "
+                                              << full.distance << ", bound " << bound;
+      if (found) {
+        EXPECT_EQ(got.distance, full.distance);
+        EXPECT_EQ(got.gradient, full.gradient);
+        EXPECT_EQ(got.closest_point, full.closest_point);
+        ++below;
+        inside += full.distance < 0;
+      } else {
+        EXPECT_EQ(got.distance, 123);
+        ++above;
+      }
+    }
+    // Both answers, and inside points, occur for every object.
+    EXPECT_GT(below, 100) << o.source();
+    EXPECT_GT(above, 100) << o.source();
+    EXPECT_GT(inside, 20) << o.source();
+  }
+  EXPECT_THROW(LoadObject("013_apple").SignedDistanceBelow(Eigen::Vector3d::Zero(), 0, nullptr),
+               std::invalid_argument);
+}
+
 TEST(ObjectModelConcurrency, FirstQueriesFromSeveralThreadsMatchOwnStructures) {
   // The query structures are built on first use: threads racing to the first query all get the
   // answers of a distance field and a ray caster built separately on the same mesh (both are

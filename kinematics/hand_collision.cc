@@ -153,10 +153,10 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
       meshes::SignedDistanceResult r;
-      if (d.distance > 0 && d.distance <= exact_limit) {
-        // The best so far is exact and outside: a sample can only matter if it is nearer, and
-        // any value the full query would give a sample not nearer is >= the best (an exact one,
-        // or a lower bound beyond exact_limit). The bounded query skips those cheaply.
+      if (std::abs(d.distance) <= exact_limit) {
+        // The best so far is exact: a sample can only matter if it is below it, and any value
+        // the full query would give a sample not below is >= the best (an exact one, or a lower
+        // bound beyond exact_limit). The bounded query skips those cheaply.
         if (!sd.Below(p_O, d.distance, &r)) continue;
         if (!(std::abs(r.distance) < sample_band)) r = sd(p_O, sample_band);  // deep inside
       } else {

@@ -245,28 +245,25 @@ SignedDistanceResult ObjectModel::SignedDistance(const Eigen::Vector3d& p_OQ, do
 
 bool ObjectModel::SignedDistanceBelow(const Eigen::Vector3d& p_OQ, double bound,
                                       SignedDistanceResult* out) const {
-  if (!(bound > 0)) throw std::invalid_argument("SignedDistanceBelow: bound must be > 0");
-  if (impl_->analytic) {
-    const SignedDistanceResult r = PrimitiveSignedDistance(*impl_->analytic, p_OQ);
+  if (!std::isfinite(bound))
+    throw std::invalid_argument("SignedDistanceBelow: bound must be finite");
+  auto below = [&](const SignedDistanceResult& r) {
     if (!(r.distance < bound)) return false;
     *out = r;
     return true;
-  }
+  };
+  if (impl_->analytic) return below(PrimitiveSignedDistance(*impl_->analytic, p_OQ));
   const Impl& m = Queries(*impl_);
-  if (m.field->SignedDistanceWithin(p_OQ, bound, out)) return true;
-  // |d| >= bound: only the side is left to settle (an open mesh's side is its nearest surface's).
-  if (m.solid) {
-    const int inside = SideByRays(m, p_OQ);
-    if (inside == 0) return false;
-    if (inside == 1) {
-      *out = m.field->SignedDistance(p_OQ);
-      return true;
-    }
-  }
-  const SignedDistanceResult r = m.field->SignedDistance(p_OQ);
-  if (!(r.distance < bound)) return false;
-  *out = r;
-  return true;
+  if (!m.solid) return below(m.field->SignedDistance(p_OQ));  // its side is its nearest surface's
+  // A surface point nearer than |bound|: |d| < |bound|, the answer itself when bound > 0, and no
+  // point that near can be below a bound <= 0.
+  SignedDistanceResult near;
+  if (m.field->SignedDistanceWithin(p_OQ, std::abs(bound), &near)) return below(near);
+  // |d| >= |bound|: below it only when inside (for bound > 0 at any depth, else at least that
+  // deep); the side of a closed mesh is settled with rays.
+  const int inside = SideByRays(m, p_OQ);
+  if (inside == 0) return false;
+  return below(m.field->SignedDistance(p_OQ));
 }
 
 std::string BundledYcbFolder() { return DataDirectory() + "/meshes/data/ycb"; }

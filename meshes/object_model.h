@@ -86,11 +86,11 @@ class ObjectModel {
   SignedDistanceResult SignedDistance(const Eigen::Vector3d& p_OQ, double exact_below,
                                       double relative_tolerance) const;
 
-  /// @brief SignedDistance(p_OQ) where it can beat `bound` (> 0): true and *out set to exactly
-  /// SignedDistance(p_OQ) when d < bound (inside points at any depth included); false when
-  /// d >= bound (outside, at least `bound` away; *out untouched). Far cheaper than the full
-  /// query for a point much farther than the bound: the search stops at the bound, and the side
-  /// of such a point of a closed mesh is settled with a ray.
+  /// @brief SignedDistance(p_OQ) where it is below `bound` (any finite value; inside points
+  /// have d < 0): true and *out set to exactly SignedDistance(p_OQ) when d < bound; false when
+  /// d >= bound (*out untouched). Far cheaper than the full query for a point whose |d| is well
+  /// above |bound|: the search stops at |bound|, and the side of such a point of a closed mesh is
+  /// settled with a ray.
   bool SignedDistanceBelow(const Eigen::Vector3d& p_OQ, double bound,
                            SignedDistanceResult* out) const;
 

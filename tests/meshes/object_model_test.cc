@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -176,9 +177,9 @@ TEST(ObjectModelTest, BandedSignedDistanceOfAnOpenMeshIsExact) {
   }
 }
 
-// SignedDistanceBelow against the full query: the same result wherever d < bound (inside points
-// at any depth, and the bowl's and scissors' thin walls), false exactly where d >= bound; on a
-// closed scan, an open mesh and an analytic primitive.
+// SignedDistanceBelow against the full query, for positive and negative bounds: the same result
+// wherever d < bound (inside points at any depth, and the bowl's and scissors' thin walls), false
+// exactly where d >= bound; on closed scans, an open mesh and an analytic primitive.
 TEST(ObjectModelTest, SignedDistanceBelowAgreesWithTheFullQuery) {
   Primitive sphere;
   sphere.shape = Sphere{0.05};
@@ -200,7 +201,7 @@ TEST(ObjectModelTest, SignedDistanceBelowAgreesWithTheFullQuery) {
           i % 2 == 0 ? Eigen::Vector3d(o.center() + Eigen::Vector3d(n(rng), n(rng), n(rng)))
                      : Eigen::Vector3d(o.mesh().vertices.col(vertex(rng)) +
                                        Eigen::Vector3d(near(rng), near(rng), near(rng)));
-      const double bound = std::exp(log_bound(rng));
+      const double bound = (i % 3 == 0 ? -1 : 1) * std::exp(log_bound(rng));
       const SignedDistanceResult full = o.SignedDistance(p);
       SignedDistanceResult got;
       got.distance = 123;
@@ -223,7 +224,9 @@ TEST(ObjectModelTest, SignedDistanceBelowAgreesWithTheFullQuery) {
     EXPECT_GT(above, 100) << o.source();
     EXPECT_GT(inside, 20) << o.source();
   }
-  EXPECT_THROW(LoadObject("013_apple").SignedDistanceBelow(Eigen::Vector3d::Zero(), 0, nullptr),
+  EXPECT_THROW(LoadObject("013_apple")
+                   .SignedDistanceBelow(Eigen::Vector3d::Zero(),
+                                        std::numeric_limits<double>::infinity(), nullptr),
                std::invalid_argument);
 }
 

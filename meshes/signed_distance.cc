@@ -351,21 +351,36 @@ void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
   int hint = 0;
   const std::array<int, kCutFaces> cut = CutFaces(planes_S);
   const auto& nodes = m.vertex_tree.nodes();
-  std::array<int, internal::AabbTree::kMaxDepth + 2> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const internal::AabbTree::Node& node = nodes[stack[--top]];
-    if (internal::SquaredDistanceToBox(node.box, center_O) > prune2) continue;
-    // A box whose depth bound (DepthBound: never below a computed depth, i.e. minus a lower
-    // bound of the computed largest plane value) is at most -below holds no vertex with a value
-    // below `below`.
-    if (planes_S.cols() > 0 && DepthBound(node.box, planes_S, X_SO, -below, cut, &hint) <= -below) {
-      continue;
+  // Upper bound of the depth (minus the largest plane value) of a node's vertices; -infinity
+  // when its box misses the ball. A box whose bound is at most -below holds no vertex with a
+  // value below `below`.
+  auto depth_bound = [&](int n) {
+    const Eigen::AlignedBox3d& box = nodes[n].box;
+    if (internal::SquaredDistanceToBox(box, center_O) > prune2) {
+      return -std::numeric_limits<double>::infinity();
     }
+    if (planes_S.cols() == 0) return std::numeric_limits<double>::infinity();
+    return DepthBound(box, planes_S, X_SO, -below, cut, &hint);
+  };
+  struct Entry {
+    int node;
+    double depth;
+  };
+  std::array<Entry, internal::AabbTree::kMaxDepth + 2> stack;
+  int top = 0;
+  stack[top++] = {0, depth_bound(0)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (!(e.depth > -below)) continue;  // `below` may have dropped since it was pushed
+    const internal::AabbTree::Node& node = nodes[e.node];
     if (node.left >= 0) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
+      Entry a{node.left, depth_bound(node.left)}, b{node.right, depth_bound(node.right)};
+      // With max_count, the deeper child first (popped last pushed): `below` drops sooner. The
+      // kept pairs do not depend on the order; without max_count the output follows the tree.
+      if (cap > 0 && a.depth > b.depth) std::swap(a, b);
+      if (cap == 0) std::swap(a, b);
+      if (a.depth > -below) stack[top++] = a;
+      if (b.depth > -below) stack[top++] = b;
       continue;
     }
     for (int i = node.begin; i < node.end; ++i) {

@@ -63,9 +63,11 @@ double MaxVertexDistance(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
 
 // The ray caster and the distance field share the mesh; they are independent, so they are built
 // at the same time on two threads when the machine has them (each build is deterministic).
-// Both read the analysis' edge groups; the field takes its triangle tree.
+// Both read the analysis' edge groups; the field takes its triangle tree. The analysis is
+// released after the first attempt, so a retry after a failure builds everything afresh.
 void BuildQueryStructures(const ObjectModel::Impl* impl) {
-  internal::MeshIndex* index = impl->index.get();
+  const std::unique_ptr<internal::MeshIndex> owned = std::move(impl->index);
+  internal::MeshIndex* index = owned.get();
   if (internal::AvailableThreads() > 1) {
     std::exception_ptr error;
     std::thread field([&] {
@@ -87,7 +89,6 @@ void BuildQueryStructures(const ObjectModel::Impl* impl) {
     impl->caster.emplace(impl->mesh, index != nullptr ? &index->edges : nullptr);
     impl->field.emplace(impl->mesh, index);
   }
-  impl->index.reset();
 }
 
 // Whether p is inside a closed, outward-oriented surface: a ray from an inside point first meets

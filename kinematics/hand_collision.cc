@@ -152,13 +152,21 @@ LinkDistance LinkDistanceImpl(const HandModel& model, const HandData& data,
     }
     for (int s = hull.group_begin[g]; s < hull.group_begin[g + 1]; ++s) {
       const Eigen::Vector3d p_O = X_OL * hull.samples.col(s);
+      // A sample can only matter if its value comes below the best so far. With an exact best,
+      // that needs d below it: any value the full query gives a sample not below is >= the best
+      // (an exact one, or a lower bound beyond exact_limit). A best beyond exact_limit is a
+      // tolerant value: outside, a sample needs d < (1 + tol) best (beyond, even its lower bound
+      // d~ / (1 + tol) >= d / (1 + tol) is >= the best); inside, d < best / (1 + tol) (a depth
+      // is overstated by at most 1 + tol). The bounded query skips the others cheaply; the rest
+      // get the value the full query gives (exact in the band).
       meshes::SignedDistanceResult r;
-      if (std::abs(d.distance) <= exact_limit) {
-        // The best so far is exact: a sample can only matter if it is below it, and any value
-        // the full query would give a sample not below is >= the best (an exact one, or a lower
-        // bound beyond exact_limit). The bounded query skips those cheaply.
-        if (!sd.Below(p_O, d.distance, &r)) continue;
-        if (!(std::abs(r.distance) < sample_band)) r = sd(p_O, sample_band);  // deep inside
+      if (std::isfinite(d.distance)) {
+        const double f = 1.0 + options.relative_tolerance;
+        const double below = std::abs(d.distance) <= exact_limit ? d.distance
+                             : d.distance > 0                    ? f * d.distance
+                                                                 : d.distance / f;
+        if (!sd.Below(p_O, below, &r)) continue;
+        if (!(std::abs(r.distance) < sample_band)) r = sd(p_O, sample_band);
       } else {
         r = sd(p_O, sample_band);
       }

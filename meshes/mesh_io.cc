@@ -43,36 +43,32 @@ std::string Extension(const std::string& path) {
   throw std::invalid_argument("mesh '" + path + "': " + what);
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) Fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
-  const std::streamoff size = in.tellg();
-  std::string data;
-  if (size > 0) {
-    data.resize(static_cast<size_t>(size));
-    in.seekg(0);
-    in.read(data.data(), size);
-    data.resize(static_cast<size_t>(in.gcount()));
-  }
-  if (in.bad()) Fail(path, "read error");
-  return data;
-}
-
-// The file's bytes and a terminating NUL (so number parsing cannot run past the end), in a large
-// buffer: a scan's OBJ runs to 100 MB, and a string would be zeroed before being read into.
-internal::LargeVector<char> ReadTextFile(const std::string& path) {
+// The file's bytes into a Buffer (std::string, or a large buffer that is not zeroed before being
+// read into: a scan's OBJ runs to 100 MB), followed by `extra` NUL bytes.
+template <typename Buffer>
+Buffer ReadBytes(const std::string& path, size_t extra) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) Fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
   const std::streamoff size = std::max<std::streamoff>(in.tellg(), 0);
-  internal::LargeVector<char> data(static_cast<size_t>(size) + 1);
+  Buffer data;
+  data.resize(static_cast<size_t>(size) + extra);
+  size_t read = 0;
   if (size > 0) {
     in.seekg(0);
     in.read(data.data(), size);
-    data.resize(static_cast<size_t>(in.gcount()) + 1);
+    read = static_cast<size_t>(in.gcount());
   }
   if (in.bad()) Fail(path, "read error");
-  data.back() = '\0';
+  data.resize(read + extra);
+  std::fill(data.begin() + static_cast<std::ptrdiff_t>(read), data.end(), '\0');
   return data;
+}
+
+std::string ReadFile(const std::string& path) { return ReadBytes<std::string>(path, 0); }
+
+// With a terminating NUL, so number parsing cannot run past the end.
+internal::LargeVector<char> ReadTextFile(const std::string& path) {
+  return ReadBytes<internal::LargeVector<char>>(path, 1);
 }
 
 TriangleMesh FromVectors(const std::vector<double>& v, const std::vector<int>& f) {

@@ -374,13 +374,13 @@ void MeshDistanceField::VerticesNearPolytope(const Eigen::Matrix4Xd& planes_S,
     if (!(e.depth > -below)) continue;  // `below` may have dropped since it was pushed
     const internal::AabbTree::Node& node = nodes[e.node];
     if (node.left >= 0) {
-      Entry a{node.left, depth_bound(node.left)}, b{node.right, depth_bound(node.right)};
-      // With max_count, the deeper child first (popped last pushed): `below` drops sooner. The
-      // kept pairs do not depend on the order; without max_count the output follows the tree.
-      if (cap > 0 && a.depth > b.depth) std::swap(a, b);
-      if (cap == 0) std::swap(a, b);
-      if (a.depth > -below) stack[top++] = a;
-      if (b.depth > -below) stack[top++] = b;
+      // The left child first, so that the output follows the tree; with max_count the deeper
+      // child first (the right one on a tie), so that `below` drops sooner (the kept pairs do not
+      // depend on the order).
+      Entry first{node.left, depth_bound(node.left)}, second{node.right, depth_bound(node.right)};
+      if (cap > 0 && second.depth >= first.depth) std::swap(first, second);
+      if (second.depth > -below) stack[top++] = second;
+      if (first.depth > -below) stack[top++] = first;  // popped next
       continue;
     }
     for (int i = node.begin; i < node.end; ++i) {

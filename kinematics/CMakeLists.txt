@@ -10,6 +10,7 @@ set(TRIGRASP_KINEMATICS_SOURCES
   inverse_kinematics.cc
   hand_collision.cc
   internal/convex_hull.cc
+  internal/link_shape.cc
 )
 trigrasp_library(kinematics
   SOURCES ${TRIGRASP_KINEMATICS_SOURCES}

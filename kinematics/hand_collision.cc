@@ -1,6 +1,5 @@
 #include "kinematics/hand_collision.h"
 
-#include <fcl/geometry/shape/convex.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <string>
 
 #include "kinematics/forward_kinematics.h"
+#include "kinematics/internal/link_shape.h"
 #include "math/skew.h"
 #include "meshes/object_model.h"
 #include "meshes/signed_distance.h"
@@ -320,7 +320,7 @@ void SelfDistanceGradient(const HandModel& model, const HandData& data, const Li
 struct SelfCollisionChecker::Impl {
   const HandModel* model = nullptr;
   double cutoff = 0.01;
-  std::vector<std::shared_ptr<fcl::Convexd>> shapes;  // per link (null without hull)
+  std::vector<std::shared_ptr<const internal::LinkShape>> shapes;  // per link (null: no hull)
   std::vector<std::pair<int, int>> pairs;
 
   // Appends pair (a, b)'s LinkDistance to *out: exact (FCL) within the sphere cutoff; beyond it
@@ -338,15 +338,7 @@ SelfCollisionChecker::SelfCollisionChecker(const HandModel& model, bool include_
   for (int i = 0; i < model.num_links(); ++i) {
     const LinkHull& hull = model.link(i).hull;
     if (hull.empty()) continue;
-    auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
-    for (int v = 0; v < hull.vertices.cols(); ++v) verts->push_back(hull.vertices.col(v));
-    auto faces = std::make_shared<std::vector<int>>();
-    for (int t = 0; t < hull.triangles.cols(); ++t) {
-      faces->push_back(3);
-      for (int k = 0; k < 3; ++k) faces->push_back(hull.triangles(k, t));
-    }
-    impl_->shapes[i] =
-        std::make_shared<fcl::Convexd>(verts, static_cast<int>(hull.triangles.cols()), faces);
+    impl_->shapes[i] = hull.shape ? hull.shape : internal::MakeLinkShape(hull);
   }
   // Pairs: links of different fingers, plus finger links against the palm (root) on request.
   for (int a = 0; a < model.num_links(); ++a) {
@@ -427,7 +419,7 @@ void SelfCollisionChecker::Impl::Pair(const HandData& data, int a, int b, bool b
   const fcl::DistanceRequestd request(true, true);  // nearest points, signed distance
   fcl::DistanceResultd result;
   const fcl::Transform3d Ta(data.X_HL[a].matrix()), Tb(data.X_HL[b].matrix());
-  fcl::distance(shapes[a].get(), Ta, shapes[b].get(), Tb, request, result);
+  fcl::distance(&shapes[a]->convex, Ta, &shapes[b]->convex, Tb, request, result);
   d.distance = result.min_distance;
   d.p_link = result.nearest_points[0];
   d.p_other = result.nearest_points[1];

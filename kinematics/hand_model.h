@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +18,7 @@ namespace trigrasp::kinematics {
 
 namespace internal {
 class HandModelBuilder;
+struct LinkShape;
 }  // namespace internal
 
 /// Largest number of independent variables q a hand may have (fixed-size scratch in HandData).
@@ -90,6 +92,10 @@ struct LinkHull {
   Eigen::VectorXd group_radius;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< Bounding-sphere centre, link frame.
   double radius = 0;                                 ///< Bounding-sphere radius [m].
+  /// The hull as a collision shape for finger-finger and finger-palm distances (an FCL convex),
+  /// built once with the hull and shared by its copies; null when the hull is empty or was filled
+  /// in by hand (SelfCollisionChecker then builds its own).
+  std::shared_ptr<const internal::LinkShape> shape;
   bool empty() const { return vertices.cols() == 0; }
 };
 

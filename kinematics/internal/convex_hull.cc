@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "kinematics/internal/link_shape.h"
 #include "meshes/convex_hull.h"
 
 namespace trigrasp::kinematics::internal {
@@ -145,6 +146,7 @@ LinkHull BuildHull(const Eigen::Matrix3Xd& points, double spacing, const std::st
   const Eigen::Vector3d hi = hull.vertices.rowwise().maxCoeff();
   hull.center = 0.5 * (lo + hi);
   hull.radius = (hull.vertices.colwise() - hull.center).colwise().norm().maxCoeff();
+  hull.shape = MakeLinkShape(hull);
   return hull;
 }
 

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "kinematics/hand_model.h"
 #include "kinematics/internal/convex_hull.h"
@@ -150,6 +152,40 @@ TEST(HullLimits, BundledHandsKeepTheRequestedSpacing) {
       EXPECT_LT(worst, 2.21 * 0.006) << name << " " << link.name;
     }
   }
+}
+
+// A hull's collision shape (the FCL convex the self-collision checker queries) is built once:
+// links with the same collision geometry (the barrett8 fingers' shared meshes) hold one shape,
+// and copies of the model hold the same shapes.
+TEST(HullLimits, CollisionShapesAreBuiltOncePerGeometry) {
+  const HandModel m = LoadHand("barrett8");
+  const HandModel copy = m;
+  int links_with_hull = 0;
+  std::vector<const internal::LinkShape*> distinct;
+  for (int i = 0; i < m.num_links(); ++i) {
+    const LinkHull& hull = m.link(i).hull;
+    if (hull.empty()) {
+      EXPECT_EQ(hull.shape, nullptr) << m.link(i).name;
+      continue;
+    }
+    ++links_with_hull;
+    ASSERT_NE(hull.shape, nullptr) << m.link(i).name;
+    EXPECT_EQ(copy.link(i).hull.shape, hull.shape) << m.link(i).name;
+    bool seen = false;
+    for (int j = 0; j < i; ++j) {
+      const LinkHull& other = m.link(j).hull;
+      if (other.empty() || other.vertices.cols() != hull.vertices.cols()) continue;
+      if (other.vertices == hull.vertices && other.triangles == hull.triangles) {
+        EXPECT_EQ(other.shape, hull.shape) << m.link(j).name << " and " << m.link(i).name;
+        seen = true;
+      }
+    }
+    if (!seen) distinct.push_back(hull.shape.get());
+  }
+  // The fingers' segments are the same meshes: fewer shapes than links, none built twice.
+  EXPECT_LT(static_cast<int>(distinct.size()), links_with_hull);
+  std::sort(distinct.begin(), distinct.end());
+  EXPECT_EQ(std::unique(distinct.begin(), distinct.end()), distinct.end());
 }
 
 }  // namespace

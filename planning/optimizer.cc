@@ -116,9 +116,10 @@ class OptimizerRun {
   OptimizerResult* result_;
   const meshes::ObjectModel& object_;
   const kinematics::HandModel& hand_;
+  // First, so the plan's clock (time limit, stats, progress times) covers all of its set-up.
+  internal::QueryBudget budget_;
   // Finger-finger and finger-palm pairs: acceptance and the NLP's self-collision rows.
   const kinematics::SelfCollisionChecker self_;
-  internal::QueryBudget budget_;
   AcceptanceOptions exact_acceptance_, search_acceptance_;
   std::vector<std::vector<taxonomy::Preform>> preforms_;
   kinematics::HandData data_;
@@ -160,8 +161,8 @@ OptimizerRun::OptimizerRun(const PlanRequest& request, const OptimizerOptions& o
       result_(result),
       object_(*request.object),
       hand_(*request.hand),
-      self_(MakeAcceptanceSelfChecker(*request.hand)),
       budget_(request.budget),
+      self_(MakeAcceptanceSelfChecker(*request.hand)),
       data_(*request.hand) {
   if (request.num_grasps > 1) set_.emplace(request.num_grasps, request.diversity);
   exact_acceptance_ = request.acceptance;

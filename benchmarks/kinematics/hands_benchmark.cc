@@ -61,7 +61,7 @@ Run PlanOne(const kinematics::HandModel& hand, const ObjectCase& c, double time_
   r.hand = hand.name();
   r.object = c.name;
   r.klass = c.klass;
-  const meshes::ObjectModel object = meshes::LoadObject(c.source);
+  const meshes::ObjectModel object = benchmarks::LoadObjectForPlanning(c.source);
   planning::PlanRequest request = planning::MakePlanRequest(object, hand);
   request.budget.time_limit_ms = time_limit_ms;
   request.seed = seed;

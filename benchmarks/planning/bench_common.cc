@@ -49,6 +49,13 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+meshes::ObjectModel LoadObjectForPlanning(const std::string& source) {
+  meshes::ObjectModel object = meshes::LoadObject(source);
+  object.ray_caster();
+  object.distance_field();
+  return object;
+}
+
 double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
 
 std::string Num(double x, int precision) {

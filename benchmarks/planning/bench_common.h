@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "meshes/object_model.h"
+
 namespace trigrasp::benchmarks {
 
 struct ObjectCase {
@@ -16,6 +18,10 @@ struct ObjectCase {
 /// The objects the planners are developed on: 3 boxes, 3 spheres, 3 cylinders, 2 cones, the cup,
 /// the flask and the 24 bundled YCB scans.
 std::vector<ObjectCase> TrainingObjects();
+
+/// meshes::LoadObject(source) with its ray caster and distance field built, as `trigrasp plan`
+/// does before it plans: a plan's times then hold planning only, whichever plan runs first.
+meshes::ObjectModel LoadObjectForPlanning(const std::string& source);
 
 /// Median / percentile (p in [0, 1], linear interpolation) ignoring NaN; NaN when empty.
 double Median(std::vector<double> v);

@@ -116,7 +116,7 @@ int Main(int argc, char** argv) {
   std::map<std::pair<std::string, std::string>, std::vector<double>> ycb_J;
   for (const ObjectCase& oc : TrainingObjects()) {
     if (!filter.empty() && oc.name.find(filter) == std::string::npos) continue;
-    const meshes::ObjectModel object = meshes::LoadObject(oc.source);
+    const meshes::ObjectModel object = benchmarks::LoadObjectForPlanning(oc.source);
     const planning::PlanRequest base = planning::MakePlanRequest(object, hand);
     for (const auto& b : budgets) {
       const double t = b.first == "time" ? b.second : 30000;  // evals: the time never binds

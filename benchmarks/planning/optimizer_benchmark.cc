@@ -92,7 +92,7 @@ int Main(int argc, char** argv) {
   int accepted = 0, runs = 0, from_ipopt = 0;
   for (const ObjectCase& oc : TrainingObjects()) {
     if (!filter.empty() && oc.name.find(filter) == std::string::npos) continue;
-    const meshes::ObjectModel object = meshes::LoadObject(oc.source);
+    const meshes::ObjectModel object = benchmarks::LoadObjectForPlanning(oc.source);
     const planning::PlanRequest base = planning::MakePlanRequest(object, hand);
     for (int seed = 1; seed <= seeds; ++seed) {
       planning::PlanRequest request = base;

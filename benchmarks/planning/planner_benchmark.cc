@@ -363,7 +363,7 @@ int Main(int argc, char** argv) {
         ("," + cfg.classes + ",").find("," + oc.klass + ",") == std::string::npos) {
       continue;
     }
-    const meshes::ObjectModel object = meshes::LoadObject(oc.source);
+    const meshes::ObjectModel object = benchmarks::LoadObjectForPlanning(oc.source);
     const planning::PlanRequest request = planning::MakePlanRequest(object, hand);
     std::optional<physics::PhysicsObject> phys;
     if (cfg.physics) phys = physics::MakePhysicsObject(object);

@@ -69,6 +69,13 @@ std::vector<Contact> ValidateContacts(const std::vector<Contact>& contacts,
 
 GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
                                   const QualityOptions& options, const WrenchFrame& frame) {
+  return EvaluateGraspQuality(contacts, options, frame, nullptr);
+}
+
+GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
+                                  const QualityOptions& options, const WrenchFrame& frame,
+                                  std::vector<int>* epsilon_facet) {
+  if (epsilon_facet != nullptr) epsilon_facet->clear();
   const std::vector<Contact> valid = ValidateContacts(contacts, options, frame);
   const int n = static_cast<int>(valid.size());
   const long wrenches = static_cast<long>(n) * WrenchesPerContact(options);
@@ -102,6 +109,7 @@ GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
         double nearest = hull.epsilon;
         if (!hull.force_closure) nearest = 0.0;  // within round-off of the boundary
         q.epsilon = nearest;
+        if (epsilon_facet != nullptr && q.epsilon > 0.0) *epsilon_facet = hull.nearest_facet;
       }
     }
   }

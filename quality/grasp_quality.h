@@ -48,4 +48,11 @@ double DefaultTorqueScale(const std::vector<Contact>& contacts, const Eigen::Vec
 GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
                                   const QualityOptions& options, const WrenchFrame& frame);
 
+/// Same, and writes into *epsilon_facet the wrench points on the facet of W nearest O (columns
+/// of GraspWrenchPoints of the validated contacts, ascending; empty when epsilon = 0). The same
+/// points of a similar grasp bound its epsilon cheaply (EpsilonUpperBound).
+GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
+                                  const QualityOptions& options, const WrenchFrame& frame,
+                                  std::vector<int>* epsilon_facet);
+
 }  // namespace trigrasp::quality

@@ -1,7 +1,11 @@
 #include "quality/grasp_wrench_space.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "quality/internal/wrenches.h"
 #include "quality/wrench_map.h"
@@ -63,6 +67,37 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> GraspWrenchPoints(const std::vector<Con
     ContactWrenches(contacts[i], options, frame, w.middleCols(per * static_cast<int>(i), per));
   }
   return w;
+}
+
+double EpsilonUpperBound(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches,
+                         const std::vector<std::vector<int>>& facets) {
+  double bound = std::numeric_limits<double>::infinity();
+  if (wrenches.cols() == 0) return bound;
+  // Outward: away from the points' mean, which lies inside their hull (O may lie on the plane).
+  const Wrench mean = wrenches.rowwise().mean();
+  for (const std::vector<int>& f : facets) {
+    for (int k : f) {
+      if (k < 0 || k >= wrenches.cols()) {
+        throw std::invalid_argument("EpsilonUpperBound: wrench index " + std::to_string(k) +
+                                    " outside [0, " + std::to_string(wrenches.cols()) + ")");
+      }
+    }
+    if (f.size() < 6) continue;
+    // The normal: the least right singular vector of the edges from the first point.
+    Eigen::Matrix<double, Eigen::Dynamic, 6> edges(f.size() - 1, 6);
+    for (size_t r = 1; r < f.size(); ++r) {
+      edges.row(static_cast<Eigen::Index>(r - 1)) =
+          (wrenches.col(f[r]) - wrenches.col(f[0])).transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 6>> svd(edges,
+                                                                         Eigen::ComputeFullV);
+    const auto& sv = svd.singularValues();
+    if (!(sv[0] > 0.0) || sv[4] < 1e-9 * sv[0]) continue;  // the points span no hyperplane
+    Wrench u = svd.matrixV().col(5);
+    if (u.dot(wrenches.col(f[0]) - mean) < 0.0) u = -u;
+    bound = std::min(bound, (u.transpose() * wrenches).maxCoeff());
+  }
+  return bound;
 }
 
 int AffineRank(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches) {

@@ -6,7 +6,10 @@
 #include <libqhullcpp/QhullFacet.h>
 #include <libqhullcpp/QhullFacetList.h>
 #include <libqhullcpp/QhullHyperplane.h>
+#include <libqhullcpp/QhullVertex.h>
+#include <libqhullcpp/QhullVertexSet.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -46,6 +49,7 @@ HullQuality QhullRayShoot(
                     : Eigen::Matrix<double, 6, 1>(Eigen::Matrix<double, 6, 1>::Unit(0));
     double s = std::numeric_limits<double>::infinity();
     double nearest = std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, 6, 1> nearest_normal = Eigen::Matrix<double, 6, 1>::Zero();
     int facets = 0;
     for (const orgQhull::QhullFacet& facet : qhull.facetList()) {
       const orgQhull::QhullHyperplane plane = facet.hyperplane();
@@ -53,7 +57,10 @@ HullQuality QhullRayShoot(
       const Eigen::Map<const Eigen::Matrix<double, 6, 1>> nf(plane.coordinates());
       const double offset = plane.offset();
       ++facets;
-      nearest = std::min(nearest, -offset);  // signed distance from O to the facet plane
+      if (-offset < nearest) {  // signed distance from O to the facet plane
+        nearest = -offset;
+        nearest_normal = nf;
+      }
       const double along = nf.dot(u);
       if (along > 0.0) {
         // P + tau u reaches the plane at tau = -(nf.P + o) / (nf.u).
@@ -65,6 +72,25 @@ HullQuality QhullRayShoot(
     out.volume = qhull.volume();
     out.force_closure = out.s > out.d;
     out.epsilon = out.force_closure ? std::max(0.0, nearest) : 0.0;
+    if (out.epsilon > 0.0) {
+      // 'Qt' splits a merged facet into simplices, some of them flat: gather the vertices of
+      // every piece on the nearest hyperplane, which together span it.
+      constexpr double kSamePlane = 1e-12;
+      for (const orgQhull::QhullFacet& facet : qhull.facetList()) {
+        const orgQhull::QhullHyperplane plane = facet.hyperplane();
+        const Eigen::Map<const Eigen::Matrix<double, 6, 1>> nf(plane.coordinates());
+        if (std::abs(-plane.offset() - nearest) > kSamePlane ||
+            (nf - nearest_normal).norm() > kSamePlane) {
+          continue;
+        }
+        for (const orgQhull::QhullVertex& v : facet.vertices()) {
+          out.nearest_facet.push_back(static_cast<int>(v.point().id()));
+        }
+      }
+      std::sort(out.nearest_facet.begin(), out.nearest_facet.end());
+      out.nearest_facet.erase(std::unique(out.nearest_facet.begin(), out.nearest_facet.end()),
+                              out.nearest_facet.end());
+    }
     if (out.d <= kZeroDistance) {
       out.J = std::numeric_limits<double>::infinity();
       out.J_normalized = 1.0;

@@ -29,6 +29,9 @@ struct HullQuality {
       0.0;  ///< distance from O to the nearest facet when O is strictly inside, else 0.
   double volume = 0.0;
   int facets = 0;
+  /// When epsilon > 0: the columns of `wrenches` on the facet nearest O, ascending (the vertices
+  /// of every triangulated piece of that facet: a piece alone may be a flat simplex); else empty.
+  std::vector<int> nearest_facet;
 };
 
 /// Hull-based evaluation of the wrench points (columns of `wrenches`, 6 x N).

@@ -10,6 +10,8 @@
 #include "kinematics/hand_collision.h"
 #include "math/planes.h"
 #include "planning/internal/plan_messages.h"
+#include "quality/grasp_quality.h"
+#include "quality/grasp_wrench_space.h"
 
 namespace trigrasp::planning {
 namespace {
@@ -246,12 +248,30 @@ std::vector<quality::Contact> QualityContacts(const PlannedGrasp& grasp) {
   return out;
 }
 
-quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const PlannedGrasp& grasp,
-                                      const quality::QualityOptions& options) {
+namespace {
+
+quality::WrenchFrame ObjectFrame(const meshes::ObjectModel& object) {
   quality::WrenchFrame frame;
   frame.center = object.center();
   frame.torque_scale = object.torque_scale();
-  return quality::EvaluateGraspQuality(QualityContacts(grasp), options, frame);
+  return frame;
+}
+
+}  // namespace
+
+quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+                                      const quality::QualityOptions& options,
+                                      std::vector<int>* epsilon_facet) {
+  return quality::EvaluateGraspQuality(QualityContacts(grasp), options, ObjectFrame(object),
+                                       epsilon_facet);
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
+    const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+    const quality::QualityOptions& options) {
+  const quality::WrenchFrame frame = ObjectFrame(object);
+  return quality::GraspWrenchPoints(
+      quality::ValidateContacts(QualityContacts(grasp), options, frame), options, frame);
 }
 
 }  // namespace trigrasp::planning

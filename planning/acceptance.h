@@ -132,7 +132,16 @@ std::vector<quality::Contact> QualityContacts(const PlannedGrasp& grasp);
 
 /// The reported quality: quality::EvaluateGraspQuality of the grasp's contacts with the object's
 /// center and torque_scale, so it equals `trigrasp quality` on the same contacts and settings.
+/// With `epsilon_facet`, also the wrench points spanning the facet nearest O (see
+/// quality::EvaluateGraspQuality).
 quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const PlannedGrasp& grasp,
-                                      const quality::QualityOptions& options);
+                                      const quality::QualityOptions& options,
+                                      std::vector<int>* epsilon_facet = nullptr);
+
+/// The wrench points ReportedQuality evaluates (validated contacts, the object's frame).
+/// @throws std::invalid_argument as ReportedQuality does for invalid contacts.
+Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
+    const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+    const quality::QualityOptions& options);
 
 }  // namespace trigrasp::planning

@@ -19,6 +19,7 @@
 #include "planning/internal/query_budget.h"
 #include "planning/internal/sampler.h"
 #include "quality/grasp_quality.h"
+#include "quality/grasp_wrench_space.h"
 #include "taxonomy/preform.h"
 
 namespace trigrasp::planning {
@@ -35,6 +36,10 @@ constexpr long kMaxConsecutiveMisses = 20000;
 // Two grasps tie when their J agree to this relative tolerance (or both are infinite); ties are
 // broken by ε.
 constexpr double kTieTolerance = 1e-6;
+// A tie's ε bound decides a comparison only when it lies this far below the other ε: far above
+// the round-off of either side (wrench coordinates are of order 1: unit normal force, torque over
+// the torque scale), so the answer is the one the two hulls would give.
+constexpr double kEpsilonBoundMargin = 1e-9;
 // Deterministic cost estimates [µs] for the schedule (what a sample, a realisation, an NLP
 // evaluation and an ε evaluation take on a scan), so the answer does not depend on timing.
 constexpr double kSampleCost = 3;
@@ -67,6 +72,8 @@ struct Candidate {
   taxonomy::PreformVector theta;
   PlannedGrasp grasp;  // quality: J, J_normalized, s, d (ray shooting); ε when computed
   bool has_epsilon = false;
+  // An upper bound of ε without the hull (OptimizerRun::EpsilonBound), computed at most once.
+  std::optional<double> epsilon_bound;
   GraspOrigin origin = GraspOrigin::kSampler;
   double ipopt_start_J_normalized = 0;
   bool climbed = false;
@@ -102,6 +109,8 @@ class OptimizerRun {
   // True when a ranks above b: higher J, or a tie (CompareJ) and a larger ε.
   bool Ranks(Candidate* a, Candidate* b);
   double Epsilon(Candidate* c);
+  // Upper bound of c's ε without its hull (quality::EpsilonUpperBound).
+  double EpsilonBound(Candidate* c);
   void Finish();
   // The message of status unreachable: the closest rejected grasp, else the last failure.
   std::string UnreachableSentence() const {
@@ -127,6 +136,9 @@ class OptimizerRun {
   std::optional<internal::HandStage> hand_stage_;
   std::unique_ptr<internal::NlpPolisher> polisher_;
   std::vector<Candidate> pool_;  // best first
+  // The wrench points spanning the nearest facet of the grasps whose ε was computed, each index
+  // set once (EpsilonBound's hyperplanes).
+  std::vector<std::vector<int>> epsilon_facets_;
   // The closest rejected realisations (merit, candidate), best first, and how many were polished.
   std::vector<std::pair<double, Candidate>> rejected_;
   size_t rescued_ = 0;
@@ -443,17 +455,37 @@ bool OptimizerRun::Rescue() {
 
 double OptimizerRun::Epsilon(Candidate* c) {
   if (!c->has_epsilon) {
-    c->grasp.quality.epsilon = ReportedQuality(object_, c->grasp, request_.quality).epsilon;
+    std::vector<int> facet;
+    c->grasp.quality.epsilon = ReportedQuality(object_, c->grasp, request_.quality, &facet).epsilon;
     c->has_epsilon = true;
+    if (!facet.empty() &&
+        std::find(epsilon_facets_.begin(), epsilon_facets_.end(), facet) == epsilon_facets_.end()) {
+      epsilon_facets_.push_back(facet);
+    }
     explore_work_ += kEpsilonCost;
   }
   return c->grasp.quality.epsilon;
 }
 
+double OptimizerRun::EpsilonBound(Candidate* c) {
+  if (!c->epsilon_bound) {
+    // Ties of J on one object (box pinches on parallel faces) mostly share the contact edges
+    // whose wrenches span their weakest facet: the same points of the new grasp give its ε, or
+    // an upper bound when they span another hyperplane.
+    c->epsilon_bound = quality::EpsilonUpperBound(
+        ReportedWrenchPoints(object_, c->grasp, request_.quality), epsilon_facets_);
+  }
+  return *c->epsilon_bound;
+}
+
 bool OptimizerRun::Ranks(Candidate* a, Candidate* b) {
   const int cmp = CompareJ(a->grasp.quality.J, b->grasp.quality.J);
   if (cmp != 0) return cmp > 0;
-  return Epsilon(a) > Epsilon(b);
+  // A tie ranks by ε. When a's bound already lies below b's ε (by more than round-off), a cannot
+  // rank above b and its hull (a 6-D Qhull, most of a box query's time) is not needed.
+  const double eb = Epsilon(b);
+  if (!a->has_epsilon && EpsilonBound(a) < eb - kEpsilonBoundMargin) return false;
+  return Epsilon(a) > eb;
 }
 
 bool OptimizerRun::Offer(Candidate c) {

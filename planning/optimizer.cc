@@ -40,6 +40,9 @@ constexpr double kTieTolerance = 1e-6;
 // the round-off of either side (wrench coordinates are of order 1: unit normal force, torque over
 // the torque scale), so the answer is the one the two hulls would give.
 constexpr double kEpsilonBoundMargin = 1e-9;
+// Accepted grasps the optimiser keeps (best first): the improvers' starts and the fallbacks of
+// the final exact re-check.
+constexpr size_t kPoolSize = 8;
 // Deterministic cost estimates [µs] for the schedule (what a sample, a realisation, an NLP
 // evaluation and an ε evaluation take on a scan), so the answer does not depend on timing.
 constexpr double kSampleCost = 3;
@@ -111,6 +114,11 @@ class OptimizerRun {
   double Epsilon(Candidate* c);
   // Upper bound of c's ε without its hull (quality::EpsilonUpperBound).
   double EpsilonBound(Candidate* c);
+  // The hand stage's filter: true when a grasp on these contacts could not enter the full pool,
+  // whether accepted or not (every member ranks above it: higher J, or a tie whose ε its bound
+  // cannot reach), so realising it cannot change the plan.
+  bool CannotEnterPool(const quality::RayShootingResult& rs,
+                       const taxonomy::PreformContacts& contacts);
   void Finish();
   // The message of status unreachable: the closest rejected grasp, else the last failure.
   std::string UnreachableSentence() const {
@@ -203,6 +211,13 @@ void OptimizerRun::Execute() {
   if (budget_.has_time_limit()) realize.stop = [this]() { return !budget_.TimeLeft(); };
   hand_stage_.emplace(object_, hand_, self_, request_.quality, search_acceptance_, realize,
                       &budget_, &data_);
+  // A grasp set (K > 1) keeps every accepted grasp, so only a single best grasp can skip ties.
+  if (!set_) {
+    hand_stage_->set_filter(
+        [this](const quality::RayShootingResult& rs, const taxonomy::PreformContacts& contacts) {
+          return CannotEnterPool(rs, contacts);
+        });
+  }
   // Phase 1 (every plan): explore. Phase 2: improve the best unlimited_improvements grasps.
   // Phase 3 (only with a limit): the explorer and the improvers share the rest of the budget.
   while (budget_.Left()) {
@@ -478,6 +493,29 @@ double OptimizerRun::EpsilonBound(Candidate* c) {
   return *c->epsilon_bound;
 }
 
+bool OptimizerRun::CannotEnterPool(const quality::RayShootingResult& rs,
+                                   const taxonomy::PreformContacts& contacts) {
+  if (pool_.size() < kPoolSize || epsilon_facets_.empty()) return false;
+  std::optional<double> bound;
+  for (Candidate& m : pool_) {
+    const int cmp = CompareJ(rs.J, m.grasp.quality.J);
+    if (cmp > 0) return false;
+    if (cmp < 0) continue;
+    if (!bound) {
+      // The contacts the realised grasp would keep, as ReportedQuality evaluates them.
+      std::vector<quality::Contact> cs;
+      for (int i = 0; i < contacts.count; ++i) cs.push_back(contacts.contacts[i].contact);
+      const quality::WrenchFrame& frame = hand_stage_->frame();
+      bound = quality::EpsilonUpperBound(
+          quality::GraspWrenchPoints(quality::ValidateContacts(cs, request_.quality, frame),
+                                     request_.quality, frame),
+          epsilon_facets_);
+    }
+    if (!(*bound < Epsilon(&m) - kEpsilonBoundMargin)) return false;
+  }
+  return true;
+}
+
 bool OptimizerRun::Ranks(Candidate* a, Candidate* b) {
   const int cmp = CompareJ(a->grasp.quality.J, b->grasp.quality.J);
   if (cmp != 0) return cmp > 0;
@@ -497,7 +535,6 @@ bool OptimizerRun::Offer(Candidate c) {
   const double previous_J =
       pool_.empty() ? -std::numeric_limits<double>::infinity() : pool_.front().grasp.quality.J;
   pool_.insert(pool_.begin() + static_cast<std::ptrdiff_t>(pos), std::move(c));
-  constexpr size_t kPoolSize = 8;
   if (pool_.size() > kPoolSize) pool_.pop_back();
   // The anytime trace: each time the best accepted J rises.
   if (best && request_.on_progress && pool_.front().grasp.quality.J > previous_J) {

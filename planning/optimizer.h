@@ -9,7 +9,9 @@
 ///    evaluation of its ray-cast contacts. A sample is realised on the hand (IK + acceptance)
 ///    only when its contacts are force closure and their J_normalized beats the best accepted
 ///    grasp so far (the realised grasp keeps the contacts, so nothing else can improve it);
-///    ties of J (a box pinch, J = ∞ on a sphere) are realised and broken by ε;
+///    ties of J (a box pinch, J = ∞ on a sphere) are broken by ε, and a tie is realised only
+///    while the pool of the best accepted grasps has room or its ε bound
+///    (quality::EpsilonUpperBound, from the weakest facets of the ties seen) could rank it in;
 ///  - `nlopt` stage — BOBYQA over θ from the best accepted grasps, every point realised under
 ///    the same rule (derivative-free, on the realised grasp);
 ///  - `ipopt` stage — one NLP over (θ, wrist pose ξ, joints q) maximising the ray-shooting margin

@@ -55,6 +55,12 @@ HandEvaluation HandStage::Evaluate(const taxonomy::Preform& preform,
     e.reason = "J not above the best accepted";
     return e;
   }
+  if (!scored.closed && filter_ && filter_(rs, contacts_)) {
+    e.outcome = HandEvaluation::Outcome::kPruned;
+    e.merit = rs.J_normalized;
+    e.reason = "cannot rank among the best accepted grasps";
+    return e;
+  }
   kinematics::IkResult& ik = scored.ik;
   if (!scored.closed) {
     scored.closed = RealizeGrasp(hand_, preform, theta, contacts_, realize_, data_, &ik);

@@ -8,8 +8,10 @@
 // is at most the bound) above rejected (-2, -1] (falling with the summed relative violation of
 // the acceptance limits) above not force closure [-3, -2] above a missed ray (-4).
 
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "kinematics/hand_data.h"
 #include "kinematics/hand_model.h"
@@ -38,6 +40,12 @@ struct HandEvaluation {
   std::string reason;        ///< Why not accepted.
 };
 
+/// Asked before a force-closure sample above the bound is realised: true when a grasp with its
+/// contacts and ray-shooting result could not change the caller's search, accepted or not; the
+/// sample is then pruned like one below the bound.
+using RealizeFilter = std::function<bool(const quality::RayShootingResult& rs,
+                                         const taxonomy::PreformContacts& contacts)>;
+
 /// Realises preform evaluations for one plan (not thread-safe; one per plan).
 class HandStage {
  public:
@@ -52,6 +60,10 @@ class HandStage {
   /// Counts one quality evaluation unless the rays miss.
   HandEvaluation Evaluate(const taxonomy::Preform& preform, const taxonomy::PreformVector& theta,
                           double bound);
+
+  /// Consulted by every later Evaluate (not for grasps realised by closing: they are realised to
+  /// be scored).
+  void set_filter(RealizeFilter filter) { filter_ = std::move(filter); }
 
   long realizations() const { return realizations_; }
   long ik_iterations() const { return ik_iterations_; }
@@ -71,6 +83,7 @@ class HandStage {
   quality::WrenchFrame frame_;
   quality::RayShootingWorkspace workspace_;
   taxonomy::PreformContacts contacts_;
+  RealizeFilter filter_;
   long realizations_ = 0;
   long ik_iterations_ = 0;
 };

@@ -159,8 +159,9 @@ class OptimizerRun {
   long closing_realizations_ = 0;  // explorer samples realised by closing
   // The cap on closing_realizations_ until the no-limit answer.
   int ClosingCap() const {
-    return closing_only_ ? options_.unlimited_closing_only_realizations
-                         : options_.unlimited_closing_realizations;
+    if (!closing_only_) return options_.unlimited_closing_realizations;
+    return pool_.empty() ? options_.unlimited_closing_only_max_realizations
+                         : options_.unlimited_closing_only_realizations;
   }
   bool closing_only_ = true;  // every type tried is realised by closing
   bool phase3_ = false;       // exploring past the answer of a plan without a limit
@@ -686,6 +687,10 @@ bool OptimizerOptions::IsValid(std::string* error) const {
   }
   if (unlimited_closing_only_realizations < 0) {
     return fail("unlimited_closing_only_realizations: must be >= 0");
+  }
+  if (unlimited_closing_only_max_realizations < unlimited_closing_only_realizations) {
+    return fail(
+        "unlimited_closing_only_max_realizations: must be >= unlimited_closing_only_realizations");
   }
   if (rescue_starts < 0) return fail("rescue_starts: must be >= 0");
   if (rescue_max_evaluations < 0) return fail("rescue_max_evaluations: must be >= 0");

@@ -72,9 +72,12 @@ struct OptimizerOptions {
   /// costs as much as tens of other samples, since the fingers close in distance-checked steps)
   /// while other grasp types are tried, and unlimited_closing_only_realizations when every type
   /// closes (a hand whose fingers only wrap, FingersOnlyWrap). Their grasps are neither climbed
-  /// nor polished: the closing, not θ, decides where they touch.
+  /// nor polished: the closing, not θ, decides where they touch. While nothing is accepted a hand
+  /// whose every type closes goes on up to unlimited_closing_only_max_realizations (as the
+  /// explorer goes on to unlimited_max_evaluations).
   int unlimited_closing_realizations = 4;
   int unlimited_closing_only_realizations = 32;
+  int unlimited_closing_only_max_realizations = 256;
   /// Without a limit: how many of the best accepted grasps the improvers start from.
   int unlimited_improvements = 1;
   /// While nothing is accepted (after unlimited_evaluations): the Ipopt stage starts from the

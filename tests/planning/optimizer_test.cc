@@ -418,6 +418,9 @@ TEST(OptimizerTest, InvalidOptionsNameTheField) {
   o = {};
   o.rescue_max_evaluations = -1;
   expect_throw(good, o, "optimizer: rescue_max_evaluations");
+  o = {};
+  o.unlimited_closing_only_max_realizations = o.unlimited_closing_only_realizations - 1;
+  expect_throw(good, o, "optimizer: unlimited_closing_only_max_realizations");
 }
 
 // The NLP's margin is the point-with-friction LP: with another contact model the Ipopt stage is

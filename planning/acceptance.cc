@@ -267,11 +267,17 @@ quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const P
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
-    const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+    const meshes::ObjectModel& object, const std::vector<quality::Contact>& contacts,
     const quality::QualityOptions& options) {
   const quality::WrenchFrame frame = ObjectFrame(object);
-  return quality::GraspWrenchPoints(
-      quality::ValidateContacts(QualityContacts(grasp), options, frame), options, frame);
+  return quality::GraspWrenchPoints(quality::ValidateContacts(contacts, options, frame), options,
+                                    frame);
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
+    const meshes::ObjectModel& object, const PlannedGrasp& grasp,
+    const quality::QualityOptions& options) {
+  return ReportedWrenchPoints(object, QualityContacts(grasp), options);
 }
 
 }  // namespace trigrasp::planning

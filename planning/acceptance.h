@@ -138,8 +138,12 @@ quality::GraspQuality ReportedQuality(const meshes::ObjectModel& object, const P
                                       const quality::QualityOptions& options,
                                       std::vector<int>* epsilon_facet = nullptr);
 
-/// The wrench points ReportedQuality evaluates (validated contacts, the object's frame).
+/// The wrench points ReportedQuality evaluates for these contacts (validated, in the object's
+/// frame), and for a grasp's contacts.
 /// @throws std::invalid_argument as ReportedQuality does for invalid contacts.
+Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
+    const meshes::ObjectModel& object, const std::vector<quality::Contact>& contacts,
+    const quality::QualityOptions& options);
 Eigen::Matrix<double, 6, Eigen::Dynamic> ReportedWrenchPoints(
     const meshes::ObjectModel& object, const PlannedGrasp& grasp,
     const quality::QualityOptions& options);

@@ -503,14 +503,15 @@ bool OptimizerRun::CannotEnterPool(const quality::RayShootingResult& rs,
     if (cmp > 0) return false;
     if (cmp < 0) continue;
     if (!bound) {
-      // The contacts the realised grasp would keep, as ReportedQuality evaluates them.
+      // The contacts the realised grasp would keep.
       std::vector<quality::Contact> cs;
       for (int i = 0; i < contacts.count; ++i) cs.push_back(contacts.contacts[i].contact);
-      const quality::WrenchFrame& frame = hand_stage_->frame();
-      bound = quality::EpsilonUpperBound(
-          quality::GraspWrenchPoints(quality::ValidateContacts(cs, request_.quality, frame),
-                                     request_.quality, frame),
-          epsilon_facets_);
+      try {
+        bound = quality::EpsilonUpperBound(ReportedWrenchPoints(object_, cs, request_.quality),
+                                           epsilon_facets_);
+      } catch (const std::invalid_argument&) {
+        return false;  // contacts the quality check refuses: realise, so the usual path reports
+      }
     }
     if (!(*bound < Epsilon(&m) - kEpsilonBoundMargin)) return false;
   }

@@ -1,6 +1,9 @@
 #include "dataset/batch.h"
 
 #include <sched.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <atomic>
 #include <chrono>
@@ -29,6 +32,17 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Hands the free pages of every malloc arena back to the system once an object is done. An
+// object's structures (ray caster, distance field, plan scratch) are large and short-lived while
+// the index grows by a little with each object; without this the heap's free holes stay resident
+// and a long run's memory climbs with the number of objects (47 -> 97 MB over 1,000 YCB scans on
+// one thread), not with the objects in flight.
+void ReleaseFreeMemory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
 }
 
 int AvailableCpus() {
@@ -266,6 +280,7 @@ BatchSummary RunBatch(const std::vector<ObjectEntry>& objects, const BatchOption
     for (size_t i; !stop && (i = next++) < pending.size();) {
       long grasps = 0;
       std::vector<IndexRow> rows = RunObject(pending[i], shared, &grasps);
+      ReleaseFreeMemory();
       std::lock_guard<std::mutex> lock(mutex);
       try {
         for (IndexRow& r : rows) {

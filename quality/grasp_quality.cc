@@ -94,7 +94,7 @@ GraspQuality EvaluateGraspQuality(const std::vector<Contact>& contacts,
   q.s = ray.s;
   q.d = ray.d;
   if (ray.affine_rank == 6) {
-    const HullQuality hull = QhullRayShoot(workspace.wrenches());
+    const HullQuality hull = QhullRayShoot(workspace.wrenches(), epsilon_facet != nullptr);
     if (hull.status == HullStatus::kQhullError) {
       // Only numerically degenerate wrench sets get here (e.g. one contact 4,000 km from the
       // others: found by fuzz_quality_json): bad input, reported as such with Qhull's message.

@@ -24,7 +24,8 @@ constexpr double kZeroDistance = 1e-12;  // contract §3
 }  // namespace
 
 HullQuality QhullRayShoot(
-    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches) {
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches,
+    bool nearest_facet) {
   HullQuality out;
   const Eigen::Matrix<double, 6, Eigen::Dynamic> w = wrenches;  // contiguous, column-major
   const int n = static_cast<int>(w.cols());
@@ -72,7 +73,7 @@ HullQuality QhullRayShoot(
     out.volume = qhull.volume();
     out.force_closure = out.s > out.d;
     out.epsilon = out.force_closure ? std::max(0.0, nearest) : 0.0;
-    if (out.epsilon > 0.0) {
+    if (nearest_facet && out.epsilon > 0.0) {
       // 'Qt' splits a merged facet into simplices, some of them flat: gather the vertices of
       // every piece on the nearest hyperplane, which together span it.
       constexpr double kSamePlane = 1e-12;

@@ -29,15 +29,18 @@ struct HullQuality {
       0.0;  ///< distance from O to the nearest facet when O is strictly inside, else 0.
   double volume = 0.0;
   int facets = 0;
-  /// When epsilon > 0: the columns of `wrenches` on the facet nearest O, ascending (the vertices
-  /// of every triangulated piece of that facet: a piece alone may be a flat simplex); else empty.
+  /// When asked for and epsilon > 0: the columns of `wrenches` on the facet nearest O, ascending
+  /// (the vertices of every triangulated piece of that facet: a piece alone may be a flat
+  /// simplex); else empty.
   std::vector<int> nearest_facet;
 };
 
 /// Hull-based evaluation of the wrench points (columns of `wrenches`, 6 x N).
 /// Never throws for degenerate input: Qhull errors become kQhullError. About 0.6 ms for N = 24.
+/// `nearest_facet` also gathers HullQuality::nearest_facet (one more pass over the facets).
 HullQuality QhullRayShoot(
-    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches);
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches,
+    bool nearest_facet = false);
 
 /// Convenience: wrenches of the contacts (as given, not validated), then QhullRayShoot().
 HullQuality QhullRayShoot(const std::vector<Contact>& contacts, const QualityOptions& options,
